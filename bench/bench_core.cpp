@@ -4,6 +4,7 @@
 //                              on a 640x480 grey image (udacity test1.jpg resized, INTER_AREA)
 //   RGB->HSV 8-bit, RGB->grey  on the six 1280x720 udacity frames
 //   resize INTER_LINEAR        640x480 grey -> scale 1/1.2 (533x400), when vigil/core/resize.hpp exists
+//   resize INTER_LINEAR_EXACT  the same (the cascade pyramid's resize), and 640x480 -> 800x600
 // Each line: OpenCV and vigil median times over the repetitions (the two interleaved, so that
 // machine noise hits both alike), the ratio OpenCV / vigil, and the goal where one is set.
 // Usage: bench_core [--reps N] [data folder]   (default 31 repetitions; data: VIGIL_DATA or
@@ -121,6 +122,12 @@ image_view<const T> view_of(const cv::Mat& m) {
 [[gnu::noinline]] void run_vigil_resize(image_view<const gray8> g, image<gray8>& out) {
     resize_linear(g, out.view());
 }
+[[gnu::noinline]] void run_cv_resize_exact(const cv::Mat& g, cv::Mat& out, cv::Size size) {
+    cv::resize(g, out, size, 0, 0, cv::INTER_LINEAR_EXACT);
+}
+[[gnu::noinline]] void run_vigil_resize_exact(image_view<const gray8> g, image<gray8>& out) {
+    resize_linear_exact(g, out.view());
+}
 #endif
 
 const char* path_name() {
@@ -220,7 +227,20 @@ int main(int argc, char** argv) {
         cv::Mat cv_out;
         image<gray8> out(size.width, size.height);
         const auto t = time_both([&] { run_cv_resize(vga, cv_out, size); }, [&] { run_vigil_resize(g, out); });
-        report("resize INTER_LINEAR 640x480 -> 533x400", t, same(cv_out, out.cview()), "");
+        report("resize INTER_LINEAR 640x480 -> 533x400", t, same(cv_out, out.cview()), "  (goal >= 1x)");
+        const auto te =
+            time_both([&] { run_cv_resize_exact(vga, cv_out, size); }, [&] { run_vigil_resize_exact(g, out); });
+        report("resize INTER_LINEAR_EXACT 640x480 -> 533x400", te, same(cv_out, out.cview()), "  (goal >= 1x)");
+    }
+    {
+        const cv::Size size(800, 600);  // an upscale: each source row serves several output rows
+        cv::Mat cv_out;
+        image<gray8> out(size.width, size.height);
+        const auto t = time_both([&] { run_cv_resize(vga, cv_out, size); }, [&] { run_vigil_resize(g, out); });
+        report("resize INTER_LINEAR 640x480 -> 800x600", t, same(cv_out, out.cview()), "");
+        const auto te =
+            time_both([&] { run_cv_resize_exact(vga, cv_out, size); }, [&] { run_vigil_resize_exact(g, out); });
+        report("resize INTER_LINEAR_EXACT 640x480 -> 800x600", te, same(cv_out, out.cview()), "");
     }
 #else
     std::printf("resize: skipped, vigil/core/resize.hpp is not in this tree\n");

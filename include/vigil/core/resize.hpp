@@ -6,13 +6,21 @@
 // at the borders (replicate). They differ only in their fixed-point arithmetic, which is written
 // out below step by step; an exact 2:1 reduction in both directions is, as in OpenCV, the 2x2 box
 // average (INTER_AREA's fast path) in both.
+//
+// Speed: like OpenCV, each source row is interpolated horizontally once into a fixed-point row
+// buffer (two buffers, swapped as the destination walks down), and every destination row is one
+// vertical blend of two buffers. The per-column offsets and weights are computed once per call.
+// Both passes run as SSE2 (the x86-64 baseline) or AVX2 kernels (detail/resize_simd.hpp); the
+// portable loops below are the reference, and the tests compare every kernel with cv::resize.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "vigil/core/config.hpp"
+#include "vigil/core/detail/resize_simd.hpp"
 #include "vigil/core/error.hpp"
 #include "vigil/core/image_view.hpp"
 #include "vigil/core/pixel.hpp"
@@ -59,112 +67,130 @@ inline bool prepare_resize(image_view<const gray8> src, image_view<gray8> dst, c
     return true;
 }
 
-}  // namespace detail
+/// INTER_LINEAR's per-column table: source offset and the weights (1 - fx, fx) in 11-bit fixed
+/// point, computed in float as OpenCV does: fx = float((dx + 0.5) * scale - 0.5), alpha =
+/// round(2048 * (1 - fx)), round(2048 * fx). Columns from `xmax` on lie right of the last source
+/// centre and take the last pixel, times 2048.
+struct linear_columns {
+    std::vector<int> offset;
+    std::vector<std::int16_t> alpha;  // interleaved (a0, a1) per column
+    int xmax = 0;
+};
 
-/// cv::resize INTER_LINEAR for 8-bit grey, bit for bit. Weights are 11-bit fixed point computed in
-/// float (fx = float((dx + 0.5) * scale - 0.5), alpha = round(2048 * (1 - fx)), round(2048 * fx));
-/// rows are interpolated horizontally into 32-bit sums, then vertically as
-/// ((b0 * (S0 >> 4)) >> 16) + ((b1 * (S1 >> 4)) >> 16) + 2) >> 2, OpenCV's SIMD-consistent
-/// formula. Throws vigil::error for empty views.
-inline void resize_linear(image_view<const gray8> src, image_view<gray8> dst) {
-    if (!detail::prepare_resize(src, dst, "resize_linear")) return;
+inline linear_columns make_linear_columns(int sw, int dw) {
     constexpr int coef_scale = 2048;  // INTER_RESIZE_COEF_SCALE
-    const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
-    const double inv_x = static_cast<double>(dw) / sw, inv_y = static_cast<double>(dh) / sh;
-    const double scale_x = 1.0 / inv_x, scale_y = 1.0 / inv_y;
-
-    std::vector<int> xofs(static_cast<std::size_t>(dw));
-    std::vector<std::int16_t> alpha(static_cast<std::size_t>(dw) * 2);
-    int xmax = dw;
+    const double scale_x = 1.0 / (static_cast<double>(dw) / sw);
+    linear_columns c;
+    c.offset.assign(static_cast<std::size_t>(dw), 0);
+    c.alpha.assign(static_cast<std::size_t>(dw) * 2, 0);
+    c.xmax = dw;
     for (int dx = 0; dx < dw; ++dx) {
         float fx = static_cast<float>((dx + 0.5) * scale_x - 0.5);
         int sx = static_cast<int>(std::floor(fx));
         fx -= static_cast<float>(sx);
         if (sx < 0) fx = 0.f, sx = 0;
         if (sx + 1 >= sw) {
-            xmax = std::min(xmax, dx);
+            c.xmax = std::min(c.xmax, dx);
             if (sx >= sw - 1) fx = 0.f, sx = sw - 1;
         }
-        xofs[static_cast<std::size_t>(dx)] = sx;
-        alpha[static_cast<std::size_t>(2 * dx)] =
-            static_cast<std::int16_t>(detail::round_half_even((1.f - fx) * static_cast<float>(coef_scale)));
-        alpha[static_cast<std::size_t>(2 * dx + 1)] =
-            static_cast<std::int16_t>(detail::round_half_even(fx * static_cast<float>(coef_scale)));
+        c.offset[static_cast<std::size_t>(dx)] = sx;
+        c.alpha[static_cast<std::size_t>(2 * dx)] =
+            static_cast<std::int16_t>(round_half_even((1.f - fx) * static_cast<float>(coef_scale)));
+        c.alpha[static_cast<std::size_t>(2 * dx + 1)] =
+            static_cast<std::int16_t>(round_half_even(fx * static_cast<float>(coef_scale)));
     }
+    return c;
+}
+
+/// INTER_LINEAR's coefficients for destination row dy: the two source rows (clamped to the image)
+/// and their 11-bit weights b0, b1, from the unclamped fy.
+struct linear_row {
+    int r0, r1, b0, b1;
+};
+
+inline linear_row make_linear_row(int dy, double scale_y, int sh) {
+    constexpr int coef_scale = 2048;
+    float fy = static_cast<float>((dy + 0.5) * scale_y - 0.5);
+    const int sy = static_cast<int>(std::floor(fy));
+    fy -= static_cast<float>(sy);
+    return {std::clamp(sy, 0, sh - 1), std::clamp(sy + 1, 0, sh - 1),
+            round_half_even((1.f - fy) * static_cast<float>(coef_scale)),
+            round_half_even(fy * static_cast<float>(coef_scale))};
+}
+
+/// INTER_LINEAR, portable loops (the reference for the vector kernels).
+inline void resize_linear_portable(image_view<const gray8> src, image_view<gray8> dst) {
+    constexpr int coef_scale = 2048;
+    const int sh = src.height(), dw = dst.width(), dh = dst.height();
+    const double scale_y = 1.0 / (static_cast<double>(dh) / sh);
+    const linear_columns c = make_linear_columns(src.width(), dw);
 
     std::vector<int> rows(static_cast<std::size_t>(dw) * 2);
     int row_of[2] = {-1, -1};  // which source row each buffer holds
     const auto horizontal = [&](int sy, int* out) {
         const gray8* s = src.row_ptr(sy);
         int dx = 0;
-        for (; dx < xmax; ++dx) {
-            const int sx = xofs[static_cast<std::size_t>(dx)];
-            out[dx] = s[sx] * alpha[static_cast<std::size_t>(2 * dx)] + s[sx + 1] * alpha[static_cast<std::size_t>(2 * dx + 1)];
+        for (; dx < c.xmax; ++dx) {
+            const int sx = c.offset[static_cast<std::size_t>(dx)];
+            out[dx] = s[sx] * c.alpha[static_cast<std::size_t>(2 * dx)] + s[sx + 1] * c.alpha[static_cast<std::size_t>(2 * dx + 1)];
         }
-        for (; dx < dw; ++dx) out[dx] = s[xofs[static_cast<std::size_t>(dx)]] * coef_scale;
+        for (; dx < dw; ++dx) out[dx] = s[c.offset[static_cast<std::size_t>(dx)]] * coef_scale;
     };
+    int* s0 = rows.data();
+    int* s1 = rows.data() + dw;
     for (int dy = 0; dy < dh; ++dy) {
-        float fy = static_cast<float>((dy + 0.5) * scale_y - 0.5);
-        const int sy = static_cast<int>(std::floor(fy));
-        fy -= static_cast<float>(sy);
-        const int b0 = detail::round_half_even((1.f - fy) * static_cast<float>(coef_scale));
-        const int b1 = detail::round_half_even(fy * static_cast<float>(coef_scale));
-        const int r0 = std::clamp(sy, 0, sh - 1), r1 = std::clamp(sy + 1, 0, sh - 1);
-        int* s0 = rows.data();
-        int* s1 = rows.data() + dw;
-        if (row_of[0] != r0) {
-            if (row_of[1] == r0) std::swap_ranges(s0, s0 + dw, s1), std::swap(row_of[0], row_of[1]);
-            if (row_of[0] != r0) horizontal(r0, s0), row_of[0] = r0;
+        const linear_row r = make_linear_row(dy, scale_y, sh);
+        if (row_of[0] != r.r0) {
+            if (row_of[1] == r.r0) std::swap(s0, s1), std::swap(row_of[0], row_of[1]);
+            else horizontal(r.r0, s0), row_of[0] = r.r0;
         }
-        if (row_of[1] != r1) horizontal(r1, s1), row_of[1] = r1;
+        if (row_of[1] != r.r1) horizontal(r.r1, s1), row_of[1] = r.r1;
         gray8* d = dst.row_ptr(dy);
         for (int x = 0; x < dw; ++x)
-            d[x] = static_cast<gray8>((((b0 * (s0[x] >> 4)) >> 16) + ((b1 * (s1[x] >> 4)) >> 16) + 2) >> 2);
+            d[x] = static_cast<gray8>((((r.b0 * (s0[x] >> 4)) >> 16) + ((r.b1 * (s1[x] >> 4)) >> 16) + 2) >> 2);
     }
 }
 
-/// cv::resize INTER_LINEAR_EXACT for 8-bit grey, bit for bit: 8-bit fixed-point weights from
-/// correctly rounded double arithmetic, x = (1 / (dst/src)) * (d + 0.5) - 0.5, w1 = round_even(256 *
-/// (x - floor x)), w0 = 256 - w1; a horizontal pass into 16-bit values (pixels left of the first
-/// centre copy the first pixel, right of the last centre the last), then a vertical pass
-/// (v0 * w0 + v1 * w1 + 2^15) >> 16. Throws vigil::error for empty views.
-inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> dst) {
-    if (!detail::prepare_resize(src, dst, "resize_linear_exact")) return;
-    struct axis {
-        std::vector<int> offset;
-        std::vector<std::uint16_t> w0, w1;
-        int first = 0, last = 0;  // [first, last) interpolate; before: copy 0, from last: copy n-1
-    };
-    const auto make_axis = [](int source, int target) {
-        axis a;
-        a.offset.assign(static_cast<std::size_t>(target), 0);
-        a.w0.assign(static_cast<std::size_t>(target), 0);
-        a.w1.assign(static_cast<std::size_t>(target), 0);
-        a.last = target;
-        const double scale = 1.0 / (static_cast<double>(target) / source);
-        for (int d = 0; d < target; ++d) {
-            const double product = scale * (static_cast<double>(d) + 0.5);  // two roundings, as
-            const double position = product - 0.5;                           // softdouble does
-            const int cell = static_cast<int>(std::floor(position));
-            if (cell >= 0 && source > 1) {
-                if (cell < source - 1) {
-                    const auto w1 = static_cast<std::uint16_t>(
-                        detail::round_half_even((position - static_cast<double>(cell)) * 256.0));
-                    a.offset[static_cast<std::size_t>(d)] = cell;
-                    a.w1[static_cast<std::size_t>(d)] = w1;
-                    a.w0[static_cast<std::size_t>(d)] = static_cast<std::uint16_t>(w1 >= 256 ? 0 : 256 - w1);
-                } else {
-                    a.offset[static_cast<std::size_t>(d)] = source - 1;
-                    a.last = std::min(a.last, d);
-                }
+/// INTER_LINEAR_EXACT's per-axis table (columns or rows): offset of the first source sample and
+/// the 8-bit weights; destinations before `first` copy sample 0, from `last` on sample n - 1.
+struct exact_axis {
+    std::vector<int> offset;
+    std::vector<std::uint16_t> w0, w1;
+    int first = 0, last = 0;
+};
+
+inline exact_axis make_exact_axis(int source, int target) {
+    exact_axis a;
+    a.offset.assign(static_cast<std::size_t>(target), 0);
+    a.w0.assign(static_cast<std::size_t>(target), 0);
+    a.w1.assign(static_cast<std::size_t>(target), 0);
+    a.last = target;
+    const double scale = 1.0 / (static_cast<double>(target) / source);
+    for (int d = 0; d < target; ++d) {
+        const double product = scale * (static_cast<double>(d) + 0.5);  // two roundings, as
+        const double position = product - 0.5;                           // softdouble does
+        const int cell = static_cast<int>(std::floor(position));
+        if (cell >= 0 && source > 1) {
+            if (cell < source - 1) {
+                const auto w1 = static_cast<std::uint16_t>(round_half_even((position - static_cast<double>(cell)) * 256.0));
+                a.offset[static_cast<std::size_t>(d)] = cell;
+                a.w1[static_cast<std::size_t>(d)] = w1;
+                a.w0[static_cast<std::size_t>(d)] = static_cast<std::uint16_t>(w1 >= 256 ? 0 : 256 - w1);
             } else {
-                a.first = std::max(a.first, d + 1);
+                a.offset[static_cast<std::size_t>(d)] = source - 1;
+                a.last = std::min(a.last, d);
             }
+        } else {
+            a.first = std::max(a.first, d + 1);
         }
-        return a;
-    };
+    }
+    return a;
+}
+
+/// INTER_LINEAR_EXACT, portable loops (the reference for the vector kernels).
+inline void resize_linear_exact_portable(image_view<const gray8> src, image_view<gray8> dst) {
     const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
-    const axis ax = make_axis(sw, dw), ay = make_axis(sh, dh);
+    const exact_axis ax = make_exact_axis(sw, dw), ay = make_exact_axis(sh, dh);
     const auto horizontal = [&](int sy, std::uint16_t* out) {
         const gray8* s = src.row_ptr(sy);
         int dx = 0;
@@ -210,6 +236,189 @@ inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> d
         }
         for (; dy < dh; ++dy) copy_row(h0, dy);
     }
+}
+
+#if VIGIL_RESIZE_SSE2
+
+/// The row kernels of one instruction set (see detail/resize_simd.hpp for what each computes).
+struct resize_kernels {
+    void (*linear_h)(const gray8*, const int*, const std::int16_t*, std::int16_t*, int);
+    void (*linear_v)(const std::int16_t*, const std::int16_t*, int, int, gray8*, int);
+    void (*exact_h)(const gray8*, const int*, const std::uint16_t*, const std::uint16_t*, std::uint16_t*, int);
+    void (*exact_v)(const std::uint16_t*, const std::uint16_t*, int, int, gray8*, int);
+    void (*exact_copy)(const std::uint16_t*, gray8*, int);
+};
+
+inline const resize_kernels& resize_kernels_sse2() {
+    static constexpr resize_kernels k{linear_hrow_sse2, linear_vrow_sse2, exact_hrow_sse2, exact_vrow_sse2,
+                                      exact_copy_row_sse2};
+    return k;
+}
+
+#if VIGIL_X86_AVX2
+inline const resize_kernels& resize_kernels_avx2() {
+    static constexpr resize_kernels k{linear_hrow_avx2, linear_vrow_avx2, exact_hrow_avx2, exact_vrow_avx2,
+                                      exact_copy_row_avx2};
+    return k;
+}
+#else
+inline const resize_kernels& resize_kernels_avx2() { return resize_kernels_sse2(); }  // never picked
+#endif
+
+/// INTER_LINEAR with vector kernels; needs sw >= 2. The right border is folded into the pair
+/// form, s[sw - 1] * 2048 = s[sw - 2] * 0 + s[sw - 1] * 2048, so one kernel covers the row; the
+/// buffers hold the horizontal sums already shifted right by 4 (the vertical pass's first step).
+inline void resize_linear_vector(image_view<const gray8> src, image_view<gray8> dst, const resize_kernels& k) {
+    const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
+    const int padded = resize_padded(dw);
+    const double scale_y = 1.0 / (static_cast<double>(dh) / sh);
+    const linear_columns c = make_linear_columns(sw, dw);
+    std::vector<int> offset(static_cast<std::size_t>(padded), 0);            // padding: pair (0, 1),
+    std::vector<std::int16_t> alpha(static_cast<std::size_t>(padded) * 2, 0);  // weights 0
+    for (int dx = 0; dx < dw; ++dx) {
+        const std::size_t i = static_cast<std::size_t>(dx);
+        if (dx < c.xmax) {
+            offset[i] = c.offset[i];
+            alpha[2 * i] = c.alpha[2 * i];
+            alpha[2 * i + 1] = c.alpha[2 * i + 1];
+        } else {
+            offset[i] = sw - 2;
+            alpha[2 * i + 1] = 2048;
+        }
+    }
+    const int stride = padded + resize_block;  // slack for the 32-entry AVX2 vertical steps
+    std::vector<std::int16_t> rows(static_cast<std::size_t>(stride) * 2);
+    std::int16_t* s0 = rows.data();
+    std::int16_t* s1 = rows.data() + stride;
+    int held0 = -1, held1 = -1;
+    for (int dy = 0; dy < dh; ++dy) {
+        const linear_row r = make_linear_row(dy, scale_y, sh);
+        if (held0 != r.r0) {
+            if (held1 == r.r0) std::swap(s0, s1), std::swap(held0, held1);
+            else k.linear_h(src.row_ptr(r.r0), offset.data(), alpha.data(), s0, padded), held0 = r.r0;
+        }
+        if (held1 != r.r1) k.linear_h(src.row_ptr(r.r1), offset.data(), alpha.data(), s1, padded), held1 = r.r1;
+        k.linear_v(s0, s1, r.b0, r.b1, dst.row_ptr(dy), dw);
+    }
+}
+
+/// INTER_LINEAR_EXACT with vector kernels; needs sw >= 2. Both borders are folded into the pair
+/// form: s[0] << 8 = s[0] * 256 + s[1] * 0 and s[sw - 1] << 8 = s[sw - 2] * 0 + s[sw - 1] * 256.
+inline void resize_linear_exact_vector(image_view<const gray8> src, image_view<gray8> dst, const resize_kernels& k) {
+    const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
+    const int padded = resize_padded(dw);
+    const exact_axis ax = make_exact_axis(sw, dw), ay = make_exact_axis(sh, dh);
+    std::vector<int> offset(static_cast<std::size_t>(padded), 0);
+    std::vector<std::uint16_t> w0(static_cast<std::size_t>(padded), 0), w1(static_cast<std::size_t>(padded), 0);
+    for (int dx = 0; dx < dw; ++dx) {
+        const std::size_t i = static_cast<std::size_t>(dx);
+        if (dx < ax.first) {
+            w0[i] = 256;
+        } else if (dx < ax.last) {
+            offset[i] = ax.offset[i];
+            w0[i] = ax.w0[i];
+            w1[i] = ax.w1[i];
+        } else {
+            offset[i] = sw - 2;
+            w1[i] = 256;
+        }
+    }
+    const int stride = padded + resize_block;  // slack for the 32-entry AVX2 vertical steps
+    std::vector<std::uint16_t> buffer(static_cast<std::size_t>(stride) * 2);
+    std::uint16_t* h0 = buffer.data();
+    std::uint16_t* h1 = buffer.data() + stride;
+    int held0 = -1, held1 = -1;
+    const auto fill = [&](int sy, std::uint16_t* out) {
+        k.exact_h(src.row_ptr(sy), offset.data(), w0.data(), w1.data(), out, padded);
+    };
+    int dy = 0;
+    if (ay.first > 0) {
+        fill(0, h0), held0 = 0;
+        for (; dy < std::min(ay.first, dh); ++dy) k.exact_copy(h0, dst.row_ptr(dy), dw);
+    }
+    for (; dy < ay.last; ++dy) {
+        const std::size_t i = static_cast<std::size_t>(dy);
+        const int r0 = ay.offset[i];
+        if (held0 != r0) {
+            if (held1 == r0) std::swap(h0, h1), std::swap(held0, held1);
+            else fill(r0, h0), held0 = r0;
+        }
+        if (held1 != r0 + 1) fill(r0 + 1, h1), held1 = r0 + 1;
+        k.exact_v(h0, h1, ay.w0[i], ay.w1[i], dst.row_ptr(dy), dw);
+    }
+    if (dy < dh) {
+        if (held0 != sh - 1) {
+            if (held1 == sh - 1) std::swap(h0, h1), std::swap(held0, held1);
+            else fill(sh - 1, h0), held0 = sh - 1;
+        }
+        for (; dy < dh; ++dy) k.exact_copy(h0, dst.row_ptr(dy), dw);
+    }
+}
+
+/// The kernel set for `kernel`, or nullptr for the portable loops; throws when a kernel is
+/// requested explicitly that this build or CPU lacks.
+inline const resize_kernels* pick_resize_kernels(resize_kernel kernel) {
+    switch (kernel) {
+        case resize_kernel::portable: return nullptr;
+        case resize_kernel::sse2: return &resize_kernels_sse2();
+        case resize_kernel::avx2:
+            (void)use_avx2(simd_path::avx2);  // throws when it is missing
+            return &resize_kernels_avx2();
+        case resize_kernel::automatic: break;
+    }
+    return VIGIL_X86_AVX2 && cpu_has_avx2() ? &resize_kernels_avx2() : &resize_kernels_sse2();
+}
+
+#else
+
+inline const void* pick_resize_kernels(resize_kernel kernel) {
+    if (kernel == resize_kernel::sse2 || kernel == resize_kernel::avx2)
+        fail("resize: a vector kernel was requested but none is compiled in (VIGIL_NO_SIMD or not x86-64)");
+    return nullptr;
+}
+
+#endif  // VIGIL_RESIZE_SSE2
+
+/// resize_linear with a chosen kernel set (tests run each; `automatic` is what resize_linear uses).
+inline void resize_linear(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel) {
+    const auto* k = pick_resize_kernels(kernel);
+    if (!prepare_resize(src, dst, "resize_linear")) return;
+#if VIGIL_RESIZE_SSE2
+    if (k && src.width() >= 2) return resize_linear_vector(src, dst, *k);
+#endif
+    (void)k;
+    resize_linear_portable(src, dst);
+}
+
+/// resize_linear_exact with a chosen kernel set.
+inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel) {
+    const auto* k = pick_resize_kernels(kernel);
+    if (!prepare_resize(src, dst, "resize_linear_exact")) return;
+#if VIGIL_RESIZE_SSE2
+    if (k && src.width() >= 2) return resize_linear_exact_vector(src, dst, *k);
+#endif
+    (void)k;
+    resize_linear_exact_portable(src, dst);
+}
+
+}  // namespace detail
+
+/// cv::resize INTER_LINEAR for 8-bit grey, bit for bit. Weights are 11-bit fixed point computed in
+/// float (fx = float((dx + 0.5) * scale - 0.5), alpha = round(2048 * (1 - fx)), round(2048 * fx));
+/// rows are interpolated horizontally into 32-bit sums, then vertically as
+/// ((b0 * (S0 >> 4)) >> 16) + ((b1 * (S1 >> 4)) >> 16) + 2) >> 2, OpenCV's SIMD-consistent
+/// formula. Throws vigil::error for empty views.
+inline void resize_linear(image_view<const gray8> src, image_view<gray8> dst) {
+    detail::resize_linear(src, dst, detail::resize_kernel::automatic);
+}
+
+/// cv::resize INTER_LINEAR_EXACT for 8-bit grey, bit for bit: 8-bit fixed-point weights from
+/// correctly rounded double arithmetic, x = (1 / (dst/src)) * (d + 0.5) - 0.5, w1 = round_even(256 *
+/// (x - floor x)), w0 = 256 - w1; a horizontal pass into 16-bit values (pixels left of the first
+/// centre copy the first pixel, right of the last centre the last), then a vertical pass
+/// (v0 * w0 + v1 * w1 + 2^15) >> 16. Throws vigil::error for empty views.
+inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> dst) {
+    detail::resize_linear_exact(src, dst, detail::resize_kernel::automatic);
 }
 
 }  // namespace vigil::inline v0
