@@ -242,9 +242,9 @@ inline void resize_linear_exact_portable(image_view<const gray8> src, image_view
 
 /// The row kernels of one instruction set (see detail/resize_simd.hpp for what each computes).
 struct resize_kernels {
-    void (*linear_h)(const gray8*, const int*, const std::int16_t*, std::int16_t*, int);
+    void (*linear_h)(const gray8*, const resize_columns&, const std::int16_t*, std::int16_t*, int);
     void (*linear_v)(const std::int16_t*, const std::int16_t*, int, int, gray8*, int);
-    void (*exact_h)(const gray8*, const int*, const std::uint16_t*, const std::uint16_t*, std::uint16_t*, int);
+    void (*exact_h)(const gray8*, const resize_columns&, const std::uint16_t*, const std::uint16_t*, std::uint16_t*, int);
     void (*exact_v)(const std::uint16_t*, const std::uint16_t*, int, int, gray8*, int);
     void (*exact_copy)(const std::uint16_t*, gray8*, int);
 };
@@ -273,7 +273,9 @@ inline void resize_linear_vector(image_view<const gray8> src, image_view<gray8> 
     const int padded = resize_padded(dw);
     const double scale_y = 1.0 / (static_cast<double>(dh) / sh);
     const linear_columns c = make_linear_columns(sw, dw);
-    std::vector<int> offset(static_cast<std::size_t>(padded), 0);            // padding: pair (0, 1),
+    resize_columns columns;
+    std::vector<int>& offset = columns.offset;
+    offset.assign(static_cast<std::size_t>(padded), 0);                       // padding: pair (0, 1),
     std::vector<std::int16_t> alpha(static_cast<std::size_t>(padded) * 2, 0);  // weights 0
     for (int dx = 0; dx < dw; ++dx) {
         const std::size_t i = static_cast<std::size_t>(dx);
@@ -286,6 +288,7 @@ inline void resize_linear_vector(image_view<const gray8> src, image_view<gray8> 
             alpha[2 * i + 1] = 2048;
         }
     }
+    columns.plan(sw);
     const int stride = padded + resize_block;  // slack for the 32-entry AVX2 vertical steps
     std::vector<std::int16_t> rows(static_cast<std::size_t>(stride) * 2);
     std::int16_t* s0 = rows.data();
@@ -295,9 +298,9 @@ inline void resize_linear_vector(image_view<const gray8> src, image_view<gray8> 
         const linear_row r = make_linear_row(dy, scale_y, sh);
         if (held0 != r.r0) {
             if (held1 == r.r0) std::swap(s0, s1), std::swap(held0, held1);
-            else k.linear_h(src.row_ptr(r.r0), offset.data(), alpha.data(), s0, padded), held0 = r.r0;
+            else k.linear_h(src.row_ptr(r.r0), columns, alpha.data(), s0, padded), held0 = r.r0;
         }
-        if (held1 != r.r1) k.linear_h(src.row_ptr(r.r1), offset.data(), alpha.data(), s1, padded), held1 = r.r1;
+        if (held1 != r.r1) k.linear_h(src.row_ptr(r.r1), columns, alpha.data(), s1, padded), held1 = r.r1;
         k.linear_v(s0, s1, r.b0, r.b1, dst.row_ptr(dy), dw);
     }
 }
@@ -308,7 +311,9 @@ inline void resize_linear_exact_vector(image_view<const gray8> src, image_view<g
     const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
     const int padded = resize_padded(dw);
     const exact_axis ax = make_exact_axis(sw, dw), ay = make_exact_axis(sh, dh);
-    std::vector<int> offset(static_cast<std::size_t>(padded), 0);
+    resize_columns columns;
+    std::vector<int>& offset = columns.offset;
+    offset.assign(static_cast<std::size_t>(padded), 0);
     std::vector<std::uint16_t> w0(static_cast<std::size_t>(padded), 0), w1(static_cast<std::size_t>(padded), 0);
     for (int dx = 0; dx < dw; ++dx) {
         const std::size_t i = static_cast<std::size_t>(dx);
@@ -323,13 +328,14 @@ inline void resize_linear_exact_vector(image_view<const gray8> src, image_view<g
             w1[i] = 256;
         }
     }
+    columns.plan(sw);
     const int stride = padded + resize_block;  // slack for the 32-entry AVX2 vertical steps
     std::vector<std::uint16_t> buffer(static_cast<std::size_t>(stride) * 2);
     std::uint16_t* h0 = buffer.data();
     std::uint16_t* h1 = buffer.data() + stride;
     int held0 = -1, held1 = -1;
     const auto fill = [&](int sy, std::uint16_t* out) {
-        k.exact_h(src.row_ptr(sy), offset.data(), w0.data(), w1.data(), out, padded);
+        k.exact_h(src.row_ptr(sy), columns, w0.data(), w1.data(), out, padded);
     };
     int dy = 0;
     if (ay.first > 0) {

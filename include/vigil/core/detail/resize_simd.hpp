@@ -10,8 +10,10 @@
 // vertical kernels store exactly `width` pixels.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 #include "vigil/core/config.hpp"
 #include "vigil/core/detail/simd.hpp"
@@ -33,6 +35,34 @@ enum class resize_kernel { automatic, portable, sse2, avx2 };
 inline constexpr int resize_block = 16;  // entries per padded block (one 16-byte store of pixels)
 
 inline int resize_padded(int width) { return (width + resize_block - 1) / resize_block * resize_block; }
+
+/// The source pixels a vector horizontal pass reads: per destination column the pair
+/// s[o], s[o + 1], and per block of 8 columns whether one 16-byte load s[base .. base + 16) holds
+/// all eight pairs (then `mask` picks them out with one byte shuffle: the AVX2 kernels use it) or
+/// the pairs are gathered one by one (base = -1). The shuffle needs the block's offsets within 14
+/// bytes of each other: downscales up to 2:1, and every upscale.
+struct resize_columns {
+    std::vector<int> offset;               // padded entries
+    std::vector<int> block_base;           // padded / 8 entries
+    std::vector<std::uint8_t> block_mask;  // 16 per block: indices of s[o], s[o + 1] in the load
+
+    /// Fills the block plan from `offset` for source rows of `width` pixels.
+    void plan(int width) {
+        const std::size_t blocks = offset.size() / 8;
+        block_base.assign(blocks, -1);
+        block_mask.assign(blocks * 16, 0);
+        for (std::size_t b = 0; b < blocks; ++b) {
+            const auto first = offset.begin() + static_cast<std::ptrdiff_t>(8 * b);
+            const int lo = *std::min_element(first, first + 8), hi = *std::max_element(first, first + 8);
+            if (hi + 1 - lo > 15 || lo + 16 > width) continue;
+            block_base[b] = lo;
+            for (std::size_t j = 0; j < 8; ++j) {
+                block_mask[16 * b + 2 * j] = static_cast<std::uint8_t>(offset[8 * b + j] - lo);
+                block_mask[16 * b + 2 * j + 1] = static_cast<std::uint8_t>(offset[8 * b + j] + 1 - lo);
+            }
+        }
+    }
+};
 
 #if VIGIL_RESIZE_SSE2
 
@@ -59,11 +89,11 @@ inline __m128i gather_pairs_sse2(const gray8* s, const int* ofs) {
 /// INTER_LINEAR horizontal pass: out[i] = (s[o] * alpha[2i] + s[o + 1] * alpha[2i + 1]) >> 4,
 /// o = ofs[i], the 32-bit sum of the portable loop already shifted as the vertical pass uses it
 /// (at most 255 * 2048 >> 4 = 32640: fits int16). `alpha` is interleaved (a0, a1) per column.
-inline void linear_hrow_sse2(const gray8* s, const int* ofs, const std::int16_t* alpha, std::int16_t* out,
+inline void linear_hrow_sse2(const gray8* s, const resize_columns& c, const std::int16_t* alpha, std::int16_t* out,
                              int padded) {
     const __m128i zero = _mm_setzero_si128();
     for (int i = 0; i < padded; i += 8) {
-        const __m128i v = gather_pairs_sse2(s, ofs + i);
+        const __m128i v = gather_pairs_sse2(s, c.offset.data() + i);
         const __m128i lo = _mm_unpacklo_epi8(v, zero);  // s[o0], s[o0+1], s[o1], ... as int16
         const __m128i hi = _mm_unpackhi_epi8(v, zero);
         const __m128i a = _mm_madd_epi16(lo, _mm_loadu_si128(reinterpret_cast<const __m128i*>(alpha + 2 * i)));
@@ -101,11 +131,11 @@ inline void linear_vrow_sse2(const std::int16_t* h0, const std::int16_t* h1, int
 
 /// INTER_LINEAR_EXACT horizontal pass: out[i] = w0[i] * s[o] + w1[i] * s[o + 1] (< 2^16, so the
 /// 16-bit lane products and sum are exact).
-inline void exact_hrow_sse2(const gray8* s, const int* ofs, const std::uint16_t* w0, const std::uint16_t* w1,
+inline void exact_hrow_sse2(const gray8* s, const resize_columns& c, const std::uint16_t* w0, const std::uint16_t* w1,
                             std::uint16_t* out, int padded) {
     const __m128i low = _mm_set1_epi16(0xff);
     for (int i = 0; i < padded; i += 8) {
-        const __m128i v = gather_pairs_sse2(s, ofs + i);
+        const __m128i v = gather_pairs_sse2(s, c.offset.data() + i);
         const __m128i a = _mm_and_si128(v, low), b = _mm_srli_epi16(v, 8);
         const __m128i r = _mm_add_epi16(_mm_mullo_epi16(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(w0 + i))),
                                         _mm_mullo_epi16(b, _mm_loadu_si128(reinterpret_cast<const __m128i*>(w1 + i))));
@@ -152,25 +182,26 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 #if VIGIL_X86_AVX2
 #define VIGIL_RESIZE_AVX2 gnu::target("avx2"), gnu::always_inline
 
-/// Sixteen pixel pairs, as gather_pairs_sse2 for i = 0..7 (low lane) and 8..15 (high lane).
-[[VIGIL_RESIZE_AVX2]] inline __m256i gather_pairs_avx2(const gray8* s, const int* ofs) {
-    __m128i a = _mm_cvtsi32_si128(load_pair(s, ofs[0]));
-    __m128i b = _mm_cvtsi32_si128(load_pair(s, ofs[8]));
-    a = _mm_insert_epi16(a, load_pair(s, ofs[1]), 1), b = _mm_insert_epi16(b, load_pair(s, ofs[9]), 1);
-    a = _mm_insert_epi16(a, load_pair(s, ofs[2]), 2), b = _mm_insert_epi16(b, load_pair(s, ofs[10]), 2);
-    a = _mm_insert_epi16(a, load_pair(s, ofs[3]), 3), b = _mm_insert_epi16(b, load_pair(s, ofs[11]), 3);
-    a = _mm_insert_epi16(a, load_pair(s, ofs[4]), 4), b = _mm_insert_epi16(b, load_pair(s, ofs[12]), 4);
-    a = _mm_insert_epi16(a, load_pair(s, ofs[5]), 5), b = _mm_insert_epi16(b, load_pair(s, ofs[13]), 5);
-    a = _mm_insert_epi16(a, load_pair(s, ofs[6]), 6), b = _mm_insert_epi16(b, load_pair(s, ofs[14]), 6);
-    a = _mm_insert_epi16(a, load_pair(s, ofs[7]), 7), b = _mm_insert_epi16(b, load_pair(s, ofs[15]), 7);
-    return _mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1);
+/// The eight pixel pairs of columns i..i+7 as 16-bit lanes: one load and one byte shuffle where
+/// the plan allows it, else gathered.
+[[VIGIL_RESIZE_AVX2]] inline __m128i pairs8_avx2(const gray8* s, const resize_columns& c, int i) {
+    const int base = c.block_base[static_cast<std::size_t>(i / 8)];
+    if (base >= 0)
+        return _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + base)),
+                                _mm_loadu_si128(reinterpret_cast<const __m128i*>(c.block_mask.data() + 2 * i)));
+    return gather_pairs_sse2(s, c.offset.data() + i);
+}
+
+/// Sixteen pixel pairs, columns i..i+7 in the low 128-bit lane and i+8..i+15 in the high one.
+[[VIGIL_RESIZE_AVX2]] inline __m256i pairs16_avx2(const gray8* s, const resize_columns& c, int i) {
+    return _mm256_inserti128_si256(_mm256_castsi128_si256(pairs8_avx2(s, c, i)), pairs8_avx2(s, c, i + 8), 1);
 }
 
 /// linear_hrow_sse2, sixteen columns per step.
-[[gnu::target("avx2")]] inline void linear_hrow_avx2(const gray8* s, const int* ofs, const std::int16_t* alpha,
-                                                     std::int16_t* out, int padded) {
+[[gnu::target("avx2")]] inline void linear_hrow_avx2(const gray8* s, const resize_columns& c,
+                                                     const std::int16_t* alpha, std::int16_t* out, int padded) {
     for (int i = 0; i < padded; i += 16) {
-        const __m256i v = gather_pairs_avx2(s, ofs + i);
+        const __m256i v = pairs16_avx2(s, c, i);
         const __m256i lo = _mm256_cvtepu8_epi16(_mm256_castsi256_si128(v));       // columns i..i+7
         const __m256i hi = _mm256_cvtepu8_epi16(_mm256_extracti128_si256(v, 1));  // columns i+8..i+15
         const __m256i a = _mm256_madd_epi16(lo, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(alpha + 2 * i)));
@@ -217,11 +248,12 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 }
 
 /// exact_hrow_sse2, sixteen columns per step.
-[[gnu::target("avx2")]] inline void exact_hrow_avx2(const gray8* s, const int* ofs, const std::uint16_t* w0,
-                                                    const std::uint16_t* w1, std::uint16_t* out, int padded) {
+[[gnu::target("avx2")]] inline void exact_hrow_avx2(const gray8* s, const resize_columns& c,
+                                                    const std::uint16_t* w0, const std::uint16_t* w1,
+                                                    std::uint16_t* out, int padded) {
     const __m256i low = _mm256_set1_epi16(0xff);
     for (int i = 0; i < padded; i += 16) {
-        const __m256i v = gather_pairs_avx2(s, ofs + i);
+        const __m256i v = pairs16_avx2(s, c, i);
         const __m256i a = _mm256_and_si256(v, low), b = _mm256_srli_epi16(v, 8);
         const __m256i r =
             _mm256_add_epi16(_mm256_mullo_epi16(a, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w0 + i))),
