@@ -3,19 +3,19 @@
 // cascades in the wild). Values are converted exactly as cv::CascadeClassifier converts them
 // (float thresholds and leaves, stage thresholds minus 1e-5f), so detections match OpenCV's.
 // Every malformed input throws vigil::error naming the file, the line and the element.
+// load_cascade also reads the vigil cascade format (vigil/haar/binary.hpp).
 #pragma once
 
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
+#include "vigil/haar/binary.hpp"
 #include "vigil/haar/cascade.hpp"
 #include "vigil/haar/detail/xml.hpp"
 
@@ -240,13 +240,13 @@ inline cascade parse_cascade(std::string_view text, const std::string& source = 
     return c;
 }
 
-/// Reads and parses a cascade file. Throws vigil::error when it cannot be read or is malformed.
+/// Reads a cascade file: OpenCV XML (either format) or the vigil cascade format of
+/// vigil/haar/binary.hpp, told apart by the .vgc magic bytes. Throws vigil::error when the file
+/// cannot be read or is malformed.
 inline cascade load_cascade(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail("load_cascade: cannot open " + path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_cascade(text.str(), path);
+    const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, "load_cascade");
+    if (is_cascade_binary(bytes)) return decode_cascade(bytes, path);
+    return parse_cascade(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path);
 }
 
 }  // namespace vigil::inline v0
