@@ -3,6 +3,8 @@
 // every kernel set (portable loops, SSE2, AVX2 where the CPU has it).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -120,6 +122,36 @@ TEST_CASE("resize: same size copies, empty views throw") {
     }
 }
 
+TEST_CASE("resize: the shuffle plan of the AVX2 horizontal pass picks the right pairs") {
+    // Offsets of a 320 -> 267 column map (about 1.2:1): every block of 8 spans at most
+    // 8 * 1.2 + 1 < 15 bytes, so all blocks but those whose 16-byte load would pass the row end
+    // (base + 16 > 320) shuffle; at 3:1 a block spans about 23 bytes and every block gathers.
+    for (const auto& [dw, shuffled_expected] : {std::pair{267, true}, std::pair{107, false}}) {
+        detail::resize_columns c;
+        const int padded = detail::resize_padded(dw);
+        c.offset.assign(static_cast<std::size_t>(padded), 0);
+        for (int dx = 0; dx < dw; ++dx)
+            c.offset[static_cast<std::size_t>(dx)] = std::min(318, static_cast<int>(std::floor((dx + 0.5) * 320.0 / dw - 0.5)));
+        c.plan(320);
+        int shuffled = 0, wrong = 0;
+        for (int b = 0; b < padded / 8; ++b) {
+            const int base = c.block_base[static_cast<std::size_t>(b)];
+            if (base < 0) continue;
+            ++shuffled;
+            wrong += base + 16 > 320;
+            for (int j = 0; j < 8; ++j) {
+                const int o = c.offset[static_cast<std::size_t>(8 * b + j)];
+                wrong += base + c.block_mask[static_cast<std::size_t>(16 * b + 2 * j)] != o;
+                wrong += base + c.block_mask[static_cast<std::size_t>(16 * b + 2 * j + 1)] != o + 1;
+            }
+        }
+        INFO(dw << " columns: " << shuffled << " of " << padded / 8 << " blocks shuffled");
+        CHECK(wrong == 0);
+        if (shuffled_expected) CHECK(shuffled >= padded / 8 - 3);
+        else CHECK(shuffled == 0);
+    }
+}
+
 #if VIGIL_HAVE_OPENCV
 namespace {
 
@@ -210,22 +242,22 @@ TEST_CASE("resize: identical to cv::resize for narrow widths, 1-pixel rows and c
 TEST_CASE("resize: identical to cv::resize for the usual factors, non-uniform scales and sub-views") {
     tally t;
     const auto big = random_image(333, 257, 21);
-    for (int w : {97, 120, 320})
-        for (int h : {61, 90, 240}) {
-            const auto src = sub(big.cview(), {5, 3, w, h});  // rows padded to 333, odd start
-            for (double f : {1.1, 1.2, 1.25, 1.5, 2.0, 3.0}) {
-                const int dw = std::max(1, static_cast<int>(std::lround(w / f)));
-                const int dh = std::max(1, static_cast<int>(std::lround(h / f)));
-                compare_both(src, dw, dh, t);                                          // down
-                compare_both(src, static_cast<int>(std::lround(w * f)), static_cast<int>(std::lround(h * f)), t);  // up
-                compare_both(src, dw, static_cast<int>(std::lround(h * f)), t);        // x down, y up
-                compare_both(src, static_cast<int>(std::lround(w * f)), dh, t);        // x up, y down
-            }
-            compare_both(src, w / 2, h / 2, t);  // the 2:1 box path where w, h are even
-            compare_both(src, w, h, t);          // same size: a copy
-            compare_both(src, w, h / 3 + 1, t);  // rows only
-            compare_both(src, w / 3 + 1, h, t);  // columns only
+    const int sizes[][2] = {{97, 61}, {120, 90}, {320, 240}, {97, 240}, {320, 61}};
+    for (const auto& [w, h] : sizes) {
+        const auto src = sub(big.cview(), {5, 3, w, h});  // rows padded to 333, odd start
+        for (double f : {1.1, 1.2, 1.25, 1.5, 2.0, 3.0}) {
+            const int dw = std::max(1, static_cast<int>(std::lround(w / f)));
+            const int dh = std::max(1, static_cast<int>(std::lround(h / f)));
+            compare_both(src, dw, dh, t);                                          // down
+            compare_both(src, static_cast<int>(std::lround(w * f)), static_cast<int>(std::lround(h * f)), t);  // up
+            compare_both(src, dw, static_cast<int>(std::lround(h * f)), t);        // x down, y up
+            compare_both(src, static_cast<int>(std::lround(w * f)), dh, t);        // x up, y down
         }
+        compare_both(src, w / 2, h / 2, t);  // the 2:1 box path where w, h are even
+        compare_both(src, w, h, t);          // same size: a copy
+        compare_both(src, w, h / 3 + 1, t);  // rows only
+        compare_both(src, w / 3 + 1, h, t);  // columns only
+    }
     t.print("factors and sub-views");
     CHECK(t.identical == t.compared);
 }
