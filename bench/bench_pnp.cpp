@@ -9,8 +9,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <utility>
 #include <vector>
 #include <vigil/geometry/epnp.hpp>
+
+#include "pnp_scene.hpp"
 
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/calib3d.hpp>
@@ -21,22 +24,22 @@ using namespace vigil;
 
 namespace {
 
-struct scene {
-    std::vector<vec3> object;
-    std::vector<vec2> image;
-    mat3 rotation;
-    vec3 translation;
+using vigil_test::rotation_angle;
+
+/// A synthetic scene (tests/support/pnp_scene.hpp) and, for OpenCV, the same points as cv types.
+struct scene : vigil_test::pnp_scene {
+    explicit scene(vigil_test::pnp_scene s) : vigil_test::pnp_scene(std::move(s)) {
+#if VIGIL_HAVE_OPENCV
+        for (const vec3& p : object) cv_object.emplace_back(p[0], p[1], p[2]);
+        for (const vec2& x : image) cv_image.emplace_back(x[0], x[1]);
+#endif
+    }
 #if VIGIL_HAVE_OPENCV
     std::vector<cv::Point3d> cv_object;
     std::vector<cv::Point2d> cv_image;
 #endif
 };
 
-double rotation_angle(const mat3& a, const mat3& b) {
-    double f = 0;
-    for (std::size_t i = 0; i < 9; ++i) f += (a.values[i] - b.values[i]) * (a.values[i] - b.values[i]);
-    return 2 * std::asin(std::min(1.0, std::sqrt(f) / (2 * std::sqrt(2.0))));
-}
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
@@ -53,7 +56,7 @@ double seconds(F&& f) {
 int main(int argc, char** argv) {
     const int scenes_per_n = argc > 1 ? std::max(1, std::atoi(argv[1])) : 200;
     const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 15;
-    const intrinsics k{800, 780, 320, 240, 0};
+    const intrinsics k = vigil_test::pnp_test_camera;
 #if VIGIL_HAVE_OPENCV
     cv::setNumThreads(1);
     const cv::Mat km = (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
@@ -63,26 +66,9 @@ int main(int argc, char** argv) {
     std::printf("%5s %12s %12s %8s %14s %14s %14s %14s\n", "n", "vigil us", "opencv us", "ratio", "med |dR| deg",
                 "max |dR| deg", "vigil err deg", "opencv err deg");
     std::mt19937_64 rng(2026);
-    std::uniform_real_distribution<double> u(-1, 1);
-    std::normal_distribution<double> g(0, 1);
     for (const std::size_t n : {5u, 6u, 20u, 68u, 200u}) {
-        std::vector<scene> scenes(static_cast<std::size_t>(scenes_per_n));
-        for (scene& s : scenes) {
-            s.rotation = rotation_from_vector(vec3{{2 * u(rng), 2 * u(rng), 2 * u(rng)}});
-            s.translation = vec3{{0.5 * u(rng), 0.5 * u(rng), 5 + 2 * u(rng)}};
-            for (std::size_t i = 0; i < n; ++i) {
-                const vec3 p{{u(rng), u(rng), u(rng)}};
-                vec2 x = k.to_pixel(s.rotation * p + s.translation);
-                x[0] += g(rng);
-                x[1] += g(rng);
-                s.object.push_back(p);
-                s.image.push_back(x);
-#if VIGIL_HAVE_OPENCV
-                s.cv_object.emplace_back(p[0], p[1], p[2]);
-                s.cv_image.emplace_back(x[0], x[1]);
-#endif
-            }
-        }
+        std::vector<scene> scenes;
+        for (int i = 0; i < scenes_per_n; ++i) scenes.emplace_back(vigil_test::make_pnp_scene(rng, n, false, 1.0, k));
         std::vector<pnp_result> ours(scenes.size());
         std::vector<double> ours_times, cv_times;
         for (int run = 0; run < runs; ++run) {
