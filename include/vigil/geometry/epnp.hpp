@@ -539,6 +539,28 @@ bool solve(std::span<const vec3> object, std::span<const ImagePoint> image, cons
     return solve_with_control_points<4>(object, image, k, frame, options, out, why);
 }
 
+/// solve() for the public entry points below: the pose, or vigil::error naming the problem.
+template <class ImagePoint>
+pnp_result solve_or_throw(std::span<const vec3> object, std::span<const ImagePoint> image, const intrinsics& k,
+                          const epnp_options& options) {
+    pnp_result result;
+    failure_report why;
+    if (!solve(object, image, k, options, result, why)) fail(why.message);
+    return result;
+}
+
+/// solve() for the public entry points below: the pose, or nothing, and the reason in `failure`.
+template <class ImagePoint>
+std::optional<pnp_result> try_solve(std::span<const vec3> object, std::span<const ImagePoint> image,
+                                    const intrinsics& k, const epnp_options& options, pnp_failure* failure) {
+    pnp_result result;
+    failure_report why;
+    const bool ok = solve(object, image, k, options, result, why);
+    if (failure) *failure = why.code;
+    if (!ok) return std::nullopt;
+    return result;
+}
+
 }  // namespace detail::epnp
 
 /// EPnP pose (see the top of this file) of n >= 4 object points seen at `image_points` (pixels)
@@ -546,19 +568,13 @@ bool solve(std::span<const vec3> object, std::span<const ImagePoint> image, cons
 /// Throws vigil::error naming the problem for every case of pnp_failure.
 [[nodiscard]] inline pnp_result solve_epnp(std::span<const vec3> object_points, std::span<const vec2> image_points,
                                            const intrinsics& k, const epnp_options& options = {}) {
-    pnp_result result;
-    detail::epnp::failure_report why;
-    if (!detail::epnp::solve(object_points, image_points, k, options, result, why)) fail(why.message);
-    return result;
+    return detail::epnp::solve_or_throw(object_points, image_points, k, options);
 }
 /// The same with image points as vigil::point<double> (e.g. landmarks from read_pts).
 [[nodiscard]] inline pnp_result solve_epnp(std::span<const vec3> object_points,
                                            std::span<const point<double>> image_points, const intrinsics& k,
                                            const epnp_options& options = {}) {
-    pnp_result result;
-    detail::epnp::failure_report why;
-    if (!detail::epnp::solve(object_points, image_points, k, options, result, why)) fail(why.message);
-    return result;
+    return detail::epnp::solve_or_throw(object_points, image_points, k, options);
 }
 
 /// Like solve_epnp, but degenerate input gives no result (and `failure`, when given, says why)
@@ -567,23 +583,13 @@ bool solve(std::span<const vec3> object, std::span<const ImagePoint> image, cons
                                                               std::span<const vec2> image_points, const intrinsics& k,
                                                               const epnp_options& options = {},
                                                               pnp_failure* failure = nullptr) {
-    pnp_result result;
-    detail::epnp::failure_report why;
-    const bool ok = detail::epnp::solve(object_points, image_points, k, options, result, why);
-    if (failure) *failure = why.code;
-    if (!ok) return std::nullopt;
-    return result;
+    return detail::epnp::try_solve(object_points, image_points, k, options, failure);
 }
 [[nodiscard]] inline std::optional<pnp_result> try_solve_epnp(std::span<const vec3> object_points,
                                                               std::span<const point<double>> image_points,
                                                               const intrinsics& k, const epnp_options& options = {},
                                                               pnp_failure* failure = nullptr) {
-    pnp_result result;
-    detail::epnp::failure_report why;
-    const bool ok = detail::epnp::solve(object_points, image_points, k, options, result, why);
-    if (failure) *failure = why.code;
-    if (!ok) return std::nullopt;
-    return result;
+    return detail::epnp::try_solve(object_points, image_points, k, options, failure);
 }
 
 /// Pixel distances between K (R Pw + t) and the image points for a pose (points behind the camera
