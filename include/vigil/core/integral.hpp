@@ -45,7 +45,7 @@ void require_capacity(double per_pixel, int width, int height, const char* what)
     if constexpr (std::is_integral_v<Acc>) {
         const double total = per_pixel * static_cast<double>(width) * static_cast<double>(height);
         if (total > static_cast<double>(std::numeric_limits<Acc>::max()))
-            fail(std::string("integral: ") + what + " of a " + std::to_string(width) + "x" +
+            fail(std::string("integral: the ") + what + " of a " + std::to_string(width) + "x" +
                  std::to_string(height) + " image can reach " + std::to_string(total) +
                  ", more than its " + std::to_string(sizeof(Acc) * 8) +
                  "-bit accumulator holds; use a wider accumulator (int64 or double)");
@@ -66,6 +66,41 @@ void zero_row(const image_view<Out>& out, int y) {
     for (int x = 0; x < out.width(); ++x) row[x] = Out{};
 }
 
+/// One output of an integral entry point: the view, the largest value one source pixel adds to
+/// it, and its name in error messages ("sum", "squared sum", "tilted sum").
+template <class Out>
+struct integral_output {
+    image_view<Out> view;
+    double per_pixel;
+    const char* name;
+};
+
+/// What every entry point does first: each output is (W+1) x (H+1), then each accumulator holds
+/// the largest possible total (vigil::error before anything is written), then row 0 of each is 0.
+template <class Src, class... Out>
+void start_integrals(const image_view<const Src>& src, const integral_output<Out>&... outputs) {
+    (require_integral_shape(src, outputs.view, outputs.name), ...);
+    (require_capacity<Out>(outputs.per_pixel, src.width(), src.height(), outputs.name), ...);
+    (zero_row(outputs.view, 0), ...);
+}
+
+/// Columns [x, end) of a row of the 8-bit row kernels, one at a time, continuing the row totals
+/// `run` (and `run_sq`): the kernels' scalar head and tail.
+template <bool Squares>
+inline void integral_row_u8_scalar(const std::uint8_t* s, int x, int end, const std::int32_t* above, std::int32_t* out,
+                                   const double* above_sq, double* out_sq, std::int32_t& run,
+                                   std::int32_t& run_sq) noexcept {
+    for (; x < end; ++x) {
+        const std::int32_t v = s[x];
+        run += v;
+        out[x + 1] = above[x + 1] + run;
+        if constexpr (Squares) {
+            run_sq += v * v;
+            out_sq[x + 1] = above_sq[x + 1] + static_cast<double>(run_sq);
+        }
+    }
+}
+
 // AVX2 row kernel for the common case 8-bit source, int32 sum and (optionally) double squared
 // sum. Writes out[1..w] = above[1..w] + the row's inclusive prefix sum, and likewise for the
 // squares. Same values as the portable loops: every partial sum is an exact integer (the row's
@@ -84,17 +119,8 @@ template <bool Squares>
     // A scalar head up to the first 32-byte aligned output, so that the vector stores do not
     // straddle cache lines (rows of vigil::image are 64-byte aligned: both outputs align).
     std::int32_t run = 0, run_sq = 0;
-    int x = 0;
-    const int head = std::min(w, static_cast<int>(((32 - (reinterpret_cast<std::uintptr_t>(out + 1) & 31)) & 31) / 4));
-    for (; x < head; ++x) {
-        const std::int32_t v = s[x];
-        run += v;
-        out[x + 1] = above[x + 1] + run;
-        if constexpr (Squares) {
-            run_sq += v * v;
-            out_sq[x + 1] = above_sq[x + 1] + static_cast<double>(run_sq);
-        }
-    }
+    int x = std::min(w, static_cast<int>(((32 - (reinterpret_cast<std::uintptr_t>(out + 1) & 31)) & 31) / 4));
+    integral_row_u8_scalar<Squares>(s, 0, x, above, out, above_sq, out_sq, run, run_sq);
     __m256i carry = _mm256_set1_epi32(run), carry_sq = _mm256_set1_epi32(run_sq);
 #pragma GCC unroll 4
     for (; x + 16 <= w; x += 16) {
@@ -150,15 +176,7 @@ template <bool Squares>
     }
     run = _mm256_cvtsi256_si32(carry);
     run_sq = _mm256_cvtsi256_si32(carry_sq);
-    for (; x < w; ++x) {
-        const std::int32_t v = s[x];
-        run += v;
-        out[x + 1] = above[x + 1] + run;
-        if constexpr (Squares) {
-            run_sq += v * v;
-            out_sq[x + 1] = above_sq[x + 1] + static_cast<double>(run_sq);
-        }
-    }
+    integral_row_u8_scalar<Squares>(s, x, w, above, out, above_sq, out_sq, run, run_sq);
 }
 
 // The same row kernel with AVX-512 (F, BW, VL): 16 int32 lanes per block, the prefix by four
@@ -240,9 +258,7 @@ namespace detail {
 
 template <class Src, class Sum>
 void integral_sum(image_view<const Src> src, image_view<Sum> sum, simd_path path) {
-    require_integral_shape(src, sum, "sum");
-    require_capacity<Sum>(largest_value<Src>(), src.width(), src.height(), "the sum");
-    zero_row(sum, 0);
+    start_integrals(src, integral_output<Sum>{sum, largest_value<Src>(), "sum"});
     const int w = src.width();
 #if VIGIL_X86_AVX2
     if constexpr (std::is_same_v<Src, std::uint8_t> && std::is_same_v<Sum, std::int32_t>) {
@@ -288,13 +304,8 @@ namespace detail {
 
 template <class Src, class Sum, class SqSum>
 void integral_sum_sqsum(image_view<const Src> src, image_view<Sum> sum, image_view<SqSum> sqsum, simd_path path) {
-    require_integral_shape(src, sum, "sum");
-    require_integral_shape(src, sqsum, "squared sum");
     const double top = largest_value<Src>();
-    require_capacity<Sum>(top, src.width(), src.height(), "the sum");
-    require_capacity<SqSum>(top * top, src.width(), src.height(), "the squared sum");
-    zero_row(sum, 0);
-    zero_row(sqsum, 0);
+    start_integrals(src, integral_output<Sum>{sum, top, "sum"}, integral_output<SqSum>{sqsum, top * top, "squared sum"});
     const int w = src.width();
 #if VIGIL_X86_AVX2
     if constexpr (std::is_same_v<Src, std::uint8_t> && std::is_same_v<Sum, std::int32_t> &&
@@ -397,10 +408,8 @@ template <bool HasAbove>
 
 template <class Src, class Tilted>
 void tilted_integral(image_view<const Src> src, image_view<Tilted> tilted, simd_path path) {
-    require_integral_shape(src, tilted, "tilted sum");
-    require_capacity<Tilted>(largest_value<Src>(), src.width(), src.height(), "the tilted sum");
+    start_integrals(src, integral_output<Tilted>{tilted, largest_value<Src>(), "tilted sum"});
     const int w = src.width();
-    zero_row(tilted, 0);
     [[maybe_unused]] bool avx2 = use_avx2(path);
     // q1 = Q(., y-1) and q2 = Q(., y-2) relative to the source row y being folded in; index
     // x + 1 holds column x, index 0 and w + 1 are zero guards.
