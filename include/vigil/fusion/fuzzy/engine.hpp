@@ -123,22 +123,21 @@ public:
         if (n_rules == 0) fail("fuzzy engine '" + name + "': the rule base is empty, expected at least one rule");
     }
 
-    std::size_t input_index(std::string_view n) const {
-        for (std::size_t i = 0; i < inputs.size(); ++i)
-            if (inputs[i].name == n) return i;
-        fail("fuzzy engine: no input variable '" + std::string(n) + "'");
-    }
-    std::size_t output_index(std::string_view n) const {
-        for (std::size_t i = 0; i < outputs.size(); ++i)
-            if (outputs[i].name == n) return i;
-        fail("fuzzy engine: no output variable '" + std::string(n) + "'");
-    }
+    std::size_t input_index(std::string_view n) const { return index_of(inputs, n, "input"); }
+    std::size_t output_index(std::string_view n) const { return index_of(outputs, n, "output"); }
 
     /// Evaluates for crisp inputs (one per input variable, in order); returns one value per
     /// output. Validates the engine first; for repeated evaluations build a runtime_engine once.
     std::vector<double> evaluate(std::span<const double> crisp) const;
 
 private:
+    /// The position of the variable called `n` in `variables` (inputs or outputs).
+    template <class Spec>
+    static std::size_t index_of(const std::vector<Spec>& variables, std::string_view n, const char* kind) {
+        for (std::size_t i = 0; i < variables.size(); ++i)
+            if (variables[i].name == n) return i;
+        fail(std::string("fuzzy engine: no ") + kind + " variable '" + std::string(n) + "'");
+    }
     static void check_variable(const char* kind, const std::string& n, double lo, double hi, std::size_t terms) {
         if (n.empty()) fail(std::string("fuzzy engine: an ") + kind + " variable has no name");
         if (!detail::is_finite(lo) || !detail::is_finite(hi) || !(lo < hi))
@@ -240,41 +239,13 @@ public:
         for (auto& a : ws.acts) a.clear();
         double* stack = ws.stack.data();
         for (const auto& r : rules_) {
-            std::size_t top = 0;
-            if (r.conjunction == t_norm::minimum && r.disjunction == s_norm::maximum) {  // the book's operators
-                for (std::size_t k = r.begin; k < r.end; ++k) {
-                    const auto& n = program_[k];
-                    switch (n.kind) {
-                        case rule_spec::op::proposition: stack[top++] = ws.mu[n.index]; break;
-                        case rule_spec::op::negate: stack[top - 1] = 1.0 - stack[top - 1]; break;
-                        case rule_spec::op::conjunction:
-                            --top;
-                            stack[top - 1] = detail::nan_min(stack[top - 1], stack[top]);
-                            break;
-                        case rule_spec::op::disjunction:
-                            --top;
-                            stack[top - 1] = detail::nan_max(stack[top - 1], stack[top]);
-                            break;
-                    }
-                }
-            } else {
-            for (std::size_t k = r.begin; k < r.end; ++k) {
-                const auto& n = program_[k];
-                switch (n.kind) {
-                    case rule_spec::op::proposition: stack[top++] = ws.mu[n.index]; break;
-                    case rule_spec::op::negate: stack[top - 1] = 1.0 - stack[top - 1]; break;
-                    case rule_spec::op::conjunction:
-                        --top;
-                        stack[top - 1] = apply(r.conjunction, stack[top - 1], stack[top]);
-                        break;
-                    case rule_spec::op::disjunction:
-                        --top;
-                        stack[top - 1] = apply(r.disjunction, stack[top - 1], stack[top]);
-                        break;
-                }
-            }
-            }
-            const double degree = r.weight * stack[0];
+            const double strength =
+                r.conjunction == t_norm::minimum && r.disjunction == s_norm::maximum  // the book's operators
+                    ? run_antecedent(r, ws.mu.data(), stack, [](double a, double b) { return detail::nan_min(a, b); },
+                                 [](double a, double b) { return detail::nan_max(a, b); })
+                    : run_antecedent(r, ws.mu.data(), stack, [&r](double a, double b) { return apply(r.conjunction, a, b); },
+                                 [&r](double a, double b) { return apply(r.disjunction, a, b); });
+            const double degree = r.weight * strength;
             if (!detail::fires(degree)) continue;
             for (std::size_t c = r.consequents_begin; c < r.consequents_end; ++c)
                 ws.acts[consequents_[c].output].push_back({consequents_[c].term, degree});
@@ -300,6 +271,31 @@ private:
         t_norm conjunction = t_norm::minimum;
         s_norm disjunction = s_norm::maximum;
     };
+    /// Runs the postfix program of rule `r` over the membership degrees `mu` on `stack` and returns
+    /// the antecedent's degree. The operators are parameters so that the book's min / max are
+    /// inlined rather than dispatched per node.
+    template <class Conjunction, class Disjunction>
+    double run_antecedent(const flat_rule& r, const double* mu, double* stack, Conjunction conjunction,
+                          Disjunction disjunction) const {
+        std::size_t top = 0;
+        for (std::size_t k = r.begin; k < r.end; ++k) {
+            const auto& n = program_[k];
+            switch (n.kind) {
+                case rule_spec::op::proposition: stack[top++] = mu[n.index]; break;
+                case rule_spec::op::negate: stack[top - 1] = 1.0 - stack[top - 1]; break;
+                case rule_spec::op::conjunction:
+                    --top;
+                    stack[top - 1] = conjunction(stack[top - 1], stack[top]);
+                    break;
+                case rule_spec::op::disjunction:
+                    --top;
+                    stack[top - 1] = disjunction(stack[top - 1], stack[top]);
+                    break;
+            }
+        }
+        return stack[0];
+    }
+
     engine spec_;
     std::vector<std::size_t> input_offsets_, output_offsets_;
     std::vector<membership_function> input_functions_, output_functions_;

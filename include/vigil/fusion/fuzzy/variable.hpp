@@ -106,22 +106,28 @@ struct output_variable {
     }
 };
 
+namespace detail {
+/// input() and output(): the variable with its terms, checked (a compile error in constexpr).
+template <class Variable, class... Terms>
+constexpr Variable make_variable(std::string_view name, double minimum, double maximum, Terms... terms) {
+    Variable v{name, minimum, maximum, {term(terms)...}};
+    check_variable(name, minimum, maximum, v.terms);
+    return v;
+}
+}  // namespace detail
+
 template <class Tag, class... Terms>
 constexpr input_variable<Tag, sizeof...(Terms)> input(std::string_view name, double minimum, double maximum,
                                                       Terms... terms) {
     static_assert(sizeof...(Terms) > 0, "a fuzzy input variable needs at least one term");
-    input_variable<Tag, sizeof...(Terms)> v{name, minimum, maximum, {term(terms)...}};
-    detail::check_variable(name, minimum, maximum, v.terms);
-    return v;
+    return detail::make_variable<input_variable<Tag, sizeof...(Terms)>>(name, minimum, maximum, terms...);
 }
 
 template <class Tag, class... Terms>
 constexpr output_variable<Tag, sizeof...(Terms)> output(std::string_view name, double minimum, double maximum,
                                                         Terms... terms) {
     static_assert(sizeof...(Terms) > 0, "a fuzzy output variable needs at least one term");
-    output_variable<Tag, sizeof...(Terms)> v{name, minimum, maximum, {term(terms)...}};
-    detail::check_variable(name, minimum, maximum, v.terms);
-    return v;
+    return detail::make_variable<output_variable<Tag, sizeof...(Terms)>>(name, minimum, maximum, terms...);
 }
 
 }  // namespace vigil::inline v0::fuzzy
