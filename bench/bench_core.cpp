@@ -131,7 +131,7 @@ image_view<const T> view_of(const cv::Mat& m) {
 #endif
 
 const char* path_name() {
-    if (detail::cpu_has_avx512()) return "AVX-512 (integral), AVX2 (colour)";
+    if (detail::cpu_has_avx512()) return "AVX-512 (integral), AVX2 (colour, resize)";
     if (detail::cpu_has_avx2()) return "AVX2";
     return "portable";
 }

@@ -26,13 +26,16 @@ namespace {
 using vigil_test::random_image;
 using detail::resize_kernel;
 
-/// Every kernel set this build and CPU run.
-std::vector<resize_kernel> kernels() {
-    std::vector<resize_kernel> k{resize_kernel::portable};
-    if (VIGIL_RESIZE_SSE2) k.push_back(resize_kernel::sse2);
-    else vigil_test::skipped("no SSE2 build: the vector resize kernels are not tested");
-    if (VIGIL_RESIZE_SSE2 && detail::cpu_has_avx2()) k.push_back(resize_kernel::avx2);
-    else vigil_test::skipped("CPU without AVX2: the AVX2 resize kernels are not tested");
+/// Every kernel set this build and CPU run (the skips are reported once).
+const std::vector<resize_kernel>& kernels() {
+    static const std::vector<resize_kernel> k = [] {
+        std::vector<resize_kernel> v{resize_kernel::portable};
+        if (VIGIL_RESIZE_SSE2) v.push_back(resize_kernel::sse2);
+        else vigil_test::skipped("vector resize kernels not compiled in (VIGIL_NO_SIMD or not x86-64): only the portable loops are tested");
+        if (VIGIL_RESIZE_SSE2 && detail::cpu_has_avx2()) v.push_back(resize_kernel::avx2);
+        else if (VIGIL_RESIZE_SSE2) vigil_test::skipped("CPU without AVX2: the AVX2 resize kernels are not tested");
+        return v;
+    }();
     return k;
 }
 
@@ -120,6 +123,10 @@ TEST_CASE("resize: same size copies, empty views throw") {
         CHECK_THROWS_AS(detail::resize_linear(img.view(), none.view(), k), vigil::error);
         CHECK_THROWS_AS(detail::resize_linear_exact(none.view(), out.view(), k), vigil::error);
     }
+    // A kernel set the build or the CPU lacks is an error when forced (only checkable there).
+    if (!VIGIL_RESIZE_SSE2) CHECK_THROWS_AS(detail::resize_linear(img.view(), out.view(), resize_kernel::sse2), vigil::error);
+    if (!VIGIL_RESIZE_SSE2 || !detail::cpu_has_avx2())
+        CHECK_THROWS_AS(detail::resize_linear_exact(img.view(), out.view(), resize_kernel::avx2), vigil::error);
 }
 
 TEST_CASE("resize: the shuffle plan of the AVX2 horizontal pass picks the right pairs") {
