@@ -44,21 +44,28 @@ constexpr std::size_t find_term(const std::array<term, N>& terms, std::string_vi
         if (terms[i].name == name) return i;
     fail("fuzzy variable: no term of that name");
 }
-}  // namespace detail
 
-/// An input variable: crisp range [minimum, maximum], N terms, what to do outside the range.
+/// What input and output variables share: a name, the crisp range [minimum, maximum] and N terms
+/// looked up by name.
 template <class Tag, std::size_t N>
-struct input_variable {
+struct variable_base {
     using tag = Tag;
     static constexpr std::size_t term_count = N;
     std::string_view name;
     double minimum;
     double maximum;
     std::array<term, N> terms;
-    out_of_range range_policy = out_of_range::clamp;
 
     /// The term called `term_name`; throws (a compile error in constexpr) when there is none.
-    constexpr term_ref<Tag> operator[](std::string_view term_name) const { return {detail::find_term(terms, term_name)}; }
+    constexpr term_ref<Tag> operator[](std::string_view term_name) const { return {find_term(terms, term_name)}; }
+};
+}  // namespace detail
+
+/// An input variable: crisp range [minimum, maximum], N terms, what to do outside the range.
+template <class Tag, std::size_t N>
+struct input_variable : detail::variable_base<Tag, N> {
+    out_of_range range_policy = out_of_range::clamp;
+
     /// The proposition "this variable is t" of a rule's antecedent.
     constexpr is_expr<Tag> is(term_ref<Tag> t) const { return {t.index}; }
     /// "this variable is not t": 1 - mu_t(x), fuzzylite's `not` hedge.
@@ -72,16 +79,9 @@ struct input_variable {
 
 /// An output variable: range, N terms and its aggregation / defuzzifier / no-rule-fired result.
 template <class Tag, std::size_t N>
-struct output_variable {
-    using tag = Tag;
-    static constexpr std::size_t term_count = N;
-    std::string_view name;
-    double minimum;
-    double maximum;
-    std::array<term, N> terms;
+struct output_variable : detail::variable_base<Tag, N> {
     output_settings settings{};
 
-    constexpr term_ref<Tag> operator[](std::string_view term_name) const { return {detail::find_term(terms, term_name)}; }
     /// The consequent "this variable is t" of a rule.
     constexpr consequent<Tag> is(term_ref<Tag> t) const { return {t.index}; }
     constexpr output_variable with(defuzzifier d) const {
@@ -110,7 +110,7 @@ namespace detail {
 /// input() and output(): the variable with its terms, checked (a compile error in constexpr).
 template <class Variable, class... Terms>
 constexpr Variable make_variable(std::string_view name, double minimum, double maximum, Terms... terms) {
-    Variable v{name, minimum, maximum, {term(terms)...}};
+    Variable v{{name, minimum, maximum, {term(terms)...}}};
     check_variable(name, minimum, maximum, v.terms);
     return v;
 }
