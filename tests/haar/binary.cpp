@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 #include <vigil/haar/binary.hpp>
@@ -163,6 +164,23 @@ TEST_CASE("vgc: a cascade read from .vgc detects what OpenCV detects with the XM
 }
 #endif
 
+TEST_CASE("validate: tree branches that would loop or overflow") {
+    // A two-node tree: node 0 goes to node 1 or leaf 0; node 1 to leaves 1 and 2.
+    cascade c = tiny_cascade();
+    c.trees = {{0, 2, 0}};
+    c.nodes = {{0, 0.25f, 1, 0}, {0, 0.5f, -1, -2}};
+    c.leaves = {1.0f, 2.0f, 3.0f};
+    CHECK_NOTHROW(validate(c));
+    SECTION("a branch back to the node itself (detect would walk the tree forever)") {
+        c.nodes[1].left = 1;
+        CHECK_THROWS_WITH(validate(c, "loop"), Contains("loop: tree 0 node 1: branch back to node 1"));
+    }
+    SECTION("a leaf index of INT_MIN (found by fuzzing: -branch overflowed)") {
+        c.nodes[1].right = std::numeric_limits<int>::min();
+        CHECK_THROWS_WITH(validate(c, "min"), Contains("leaf 2147483648 outside the tree"));
+    }
+}
+
 TEST_CASE("vgc: damaged files give vigil::error naming the offset") {
     const std::vector<std::uint8_t> good(tiny_bytes.begin(), tiny_bytes.end());
 
@@ -231,6 +249,6 @@ TEST_CASE("vgc: damaged files give vigil::error naming the offset") {
         CHECK_THROWS_WITH(encode_cascade(cascade{}), Contains("window"));
     }
     SECTION("a file that cannot be opened") {
-        CHECK_THROWS_WITH(load_cascade_binary("/nonexistent/face.vgc"), Contains("cannot open /nonexistent/face.vgc"));
+        CHECK_THROWS_WITH(load_cascade_binary("/nonexistent/face.vgc"), Contains("cannot open '/nonexistent/face.vgc': no such file"));
     }
 }

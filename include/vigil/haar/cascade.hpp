@@ -81,7 +81,8 @@ struct cascade {
 
 /// Throws vigil::error (prefixed with `source`) unless the cascade is consistent: a positive
 /// window, at least one stage, every index in range, every tree with node_count + 1 leaves and
-/// branches inside the tree, every feature rectangle inside the window, finite numbers.
+/// branches inside the tree that only go forward (so a tree walk ends), every feature rectangle
+/// inside the window, finite numbers.
 inline void validate(const cascade& c, const std::string& source = "cascade") {
     const auto bad = [&](const std::string& what) { fail(source + ": " + what); };
     if (c.window.width <= 0 || c.window.height <= 0)
@@ -121,8 +122,14 @@ inline void validate(const cascade& c, const std::string& source = "cascade") {
                 if (branch > 0 && branch >= tr.node_count)
                     bad(name + " node " + std::to_string(n) + ": branch to node " + std::to_string(branch) +
                         " outside the tree of " + std::to_string(tr.node_count) + " nodes");
-                if (branch <= 0 && -branch > tr.node_count)
-                    bad(name + " node " + std::to_string(n) + ": leaf " + std::to_string(-branch) + " outside the tree");
+                // Children come after their parent (as every trainer writes them): this is what
+                // makes the walk in detect() end, a branch back to a node would loop forever.
+                if (branch > 0 && branch <= n)
+                    bad(name + " node " + std::to_string(n) + ": branch back to node " + std::to_string(branch) +
+                        " (children must follow their parent)");
+                if (branch <= 0 && branch < -tr.node_count)  // not -branch: INT_MIN cannot be negated
+                    bad(name + " node " + std::to_string(n) + ": leaf " + std::to_string(-static_cast<long long>(branch)) +
+                        " outside the tree");
             }
             if (!(node.threshold == node.threshold)) bad(name + " node threshold is not a number");
         }
