@@ -170,7 +170,7 @@ TEST_CASE("load: malformed input names the element and the line") {
         CHECK_THROWS_WITH(parse_cascade("<opencv_storage><x><y>1</y></x></opencv_storage>", "n.xml"),
                           Contains("neither an opencv-cascade-classifier"));
         CHECK_THROWS_WITH(parse_cascade("<html></html>", "n.xml"), Contains("expected <opencv_storage>"));
-        CHECK_THROWS_WITH(load_cascade("/nonexistent/cascade.xml"), Contains("cannot open /nonexistent/cascade.xml"));
+        CHECK_THROWS_WITH(load_cascade("/nonexistent/cascade.xml"), Contains("load_cascade: cannot open '/nonexistent/cascade.xml': no such file"));
     }
 }
 

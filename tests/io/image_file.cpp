@@ -39,7 +39,7 @@ TEST_CASE("image_file: real PGM and PNG files") {
 }
 
 TEST_CASE("image_file: missing, empty and corrupt files name the file") {
-    CHECK_THROWS_WITH(read_rgb("/nonexistent/vigil.png"), Catch::Contains("'/nonexistent/vigil.png' is not a readable file"));
+    CHECK_THROWS_WITH(read_rgb("/nonexistent/vigil.png"), Catch::Contains("read_rgb: cannot open '/nonexistent/vigil.png': no such file"));
     const auto dir = std::filesystem::temp_directory_path();
     const auto empty = dir / "vigil_empty.png", junk = dir / "vigil_junk.png";
     { std::ofstream(empty, std::ios::binary); }

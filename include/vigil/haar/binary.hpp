@@ -29,7 +29,6 @@
 #include <bit>
 #include <cstdint>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <span>
 #include <string>
@@ -37,6 +36,7 @@
 
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
+#include "vigil/core/file.hpp"
 #include "vigil/haar/cascade.hpp"
 
 namespace vigil::inline v0 {
@@ -344,21 +344,11 @@ inline void save_cascade(const cascade& c, const std::string& path) {
     if (!out.flush()) fail("save_cascade: cannot write " + path);
 }
 
-namespace detail {
-/// The bytes of a file (for the cascade loaders). Throws vigil::error when it cannot be read.
-[[nodiscard]] inline std::vector<std::uint8_t> read_file_bytes(const std::string& path, const char* who) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(std::string(who) + ": cannot open " + path);
-    std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) fail(std::string(who) + ": cannot read " + path);
-    return bytes;
-}
-}  // namespace detail
 
 /// Reads a .vgc file (no XML parser involved). vigil/haar/load.hpp's load_cascade reads both
 /// formats. Throws vigil::error.
 [[nodiscard]] inline cascade load_cascade_binary(const std::string& path) {
-    return decode_cascade(detail::read_file_bytes(path, "load_cascade_binary"), path);
+    return decode_cascade(as_bytes(read_file(path, "load_cascade_binary")), path);
 }
 
 }  // namespace vigil::inline v0

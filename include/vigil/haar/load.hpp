@@ -15,6 +15,7 @@
 
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
+#include "vigil/core/file.hpp"
 #include "vigil/haar/binary.hpp"
 #include "vigil/haar/cascade.hpp"
 #include "vigil/haar/detail/xml.hpp"
@@ -244,9 +245,9 @@ inline cascade parse_cascade(std::string_view text, const std::string& source = 
 /// vigil/haar/binary.hpp, told apart by the .vgc magic bytes. Throws vigil::error when the file
 /// cannot be read or is malformed.
 inline cascade load_cascade(const std::string& path) {
-    const std::vector<std::uint8_t> bytes = detail::read_file_bytes(path, "load_cascade");
-    if (is_cascade_binary(bytes)) return decode_cascade(bytes, path);
-    return parse_cascade(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path);
+    const std::string bytes = read_file(path, "load_cascade");
+    if (is_cascade_binary(as_bytes(bytes))) return decode_cascade(as_bytes(bytes), path);
+    return parse_cascade(bytes, path);
 }
 
 }  // namespace vigil::inline v0

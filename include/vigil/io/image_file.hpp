@@ -15,14 +15,13 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "vigil/core/error.hpp"
+#include "vigil/core/file.hpp"
 #include "vigil/core/image.hpp"
 #include "vigil/core/image_view.hpp"
 #include "vigil/core/pixel.hpp"
@@ -64,14 +63,9 @@ namespace vigil::inline v0 {
 
 namespace detail {
 
-inline std::vector<unsigned char> read_file_bytes(const std::filesystem::path& path, const char* what) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        fail(std::string(what) + ": '" + path.string() + "' is not a readable file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(std::string(what) + ": cannot open '" + path.string() + "'");
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (bytes.empty()) fail(std::string(what) + ": '" + path.string() + "' is empty");
+inline std::string read_image_bytes(const std::filesystem::path& path, const char* what) {
+    std::string bytes = read_file(path, what);
+    if (bytes.empty()) fail(std::string(what) + ": " + in_quotes(path.string()) + " is empty");
     return bytes;
 }
 
@@ -158,15 +152,15 @@ image<Pixel> to_image(const stb_pixels& px) {
 /// Reads an image file as 8-bit RGB (grey files are replicated to three channels).
 /// Throws vigil::error naming the file when it is missing, empty or not decodable.
 [[nodiscard]] inline image<rgb8> read_rgb(const std::filesystem::path& path) {
-    return decode_rgb(detail::read_file_bytes(path, "read_rgb"), in_quotes(path.string()));
+    return decode_rgb(as_bytes(detail::read_image_bytes(path, "read_rgb")), in_quotes(path.string()));
 }
 
 /// Reads an image file as 8-bit grey with stb's own conversion for colour files,
 /// (77 R + 150 G + 29 B) >> 8 — NOT OpenCV's: for cv::imread(IMREAD_GRAYSCALE)-compatible grey, read
 /// RGB and convert with vigil::rgb_to_gray (vigil/core/color.hpp).
 [[nodiscard]] inline image<gray8> read_gray(const std::filesystem::path& path) {
-    const auto bytes = detail::read_file_bytes(path, "read_gray");
-    return detail::to_image<gray8>(detail::decode(bytes, 1, in_quotes(path.string()), image_file_max_pixels));
+    const std::string bytes = detail::read_image_bytes(path, "read_gray");
+    return detail::to_image<gray8>(detail::decode(as_bytes(bytes), 1, in_quotes(path.string()), image_file_max_pixels));
 }
 
 namespace detail {

@@ -21,13 +21,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
 
 #include "vigil/core/error.hpp"
+#include "vigil/core/file.hpp"
 #include "vigil/core/image.hpp"
 #include "vigil/core/image_view.hpp"
 
@@ -121,11 +121,7 @@ struct pfm_header_reader {
 
 /// Reads a grey PFM file. Throws vigil::error when the file cannot be read or is malformed.
 [[nodiscard]] inline image<float> read_pfm(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail("read_pfm: cannot open " + path.string());
-    const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) fail("read_pfm: cannot read " + path.string());
-    return parse_pfm(data, path.string());
+    return parse_pfm(read_file(path, "read_pfm"), path.string());
 }
 
 /// The PFM bytes of a grey float image (little-endian, scale -1, rows bottom to top).

@@ -16,14 +16,13 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
 
 #include "vigil/core/error.hpp"
+#include "vigil/core/file.hpp"
 #include "vigil/core/geometry.hpp"
 
 namespace vigil::inline v0 {
@@ -122,10 +121,7 @@ inline constexpr int pts_max_points = 100000;
 
 /// Reads a .pts file; throws vigil::error naming the file and line on any problem.
 [[nodiscard]] inline std::vector<point<double>> read_pts(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail("read_pts: cannot open '" + path.string() + "'");
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return parse_pts(text, in_quotes(path.string()));
+    return parse_pts(read_file(path, "read_pts"), in_quotes(path.string()));
 }
 
 }  // namespace vigil::inline v0

@@ -33,14 +33,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
 
 #include "vigil/core/error.hpp"
+#include "vigil/core/file.hpp"
 #include "vigil/fusion/fuzzy/engine.hpp"
 
 namespace vigil::inline v0::fuzzy {
@@ -511,11 +510,7 @@ inline engine parse_fll(std::string_view text, std::string source = "fll") {
 
 /// Reads an FLL file.
 inline engine load_fll(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail("load_fll: cannot open '" + path + "'");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return parse_fll(s.str(), path);
+    return parse_fll(read_file(path, "load_fll"), path);
 }
 
 namespace detail {
