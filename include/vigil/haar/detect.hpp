@@ -259,13 +259,47 @@ inline bool variance_factor(const program& p, const std::uint32_t* w, float& fac
     return p.norm_area * static_cast<double>(factor) < 1e-1;
 }
 
+/// The stage loop of Fig. 4.17: stage s passes when its sum of leaf values, `stage_sum(s)`
+/// (accumulated in double, as OpenCV does), reaches p.stage_threshold[s]. Returns run()'s code
+/// and sets `sum` to the last stage sum.
+template <class StageSum>
+[[gnu::always_inline]] inline int run_stages(const program& p, double& sum, StageSum&& stage_sum) {
+    double t = 0;
+    for (std::size_t s = 0; s < p.source->stages.size(); ++s) {
+        t = stage_sum(s);
+        if (t < p.stage_threshold[s]) {
+            sum = t;
+            return -static_cast<int>(s);
+        }
+    }
+    sum = t;
+    return 1;
+}
+
+/// The leaf sum of stage s of a tree cascade: each tree is walked from its root, going left at
+/// node index ni when goes_left(ni).
+template <class GoesLeft>
+[[gnu::always_inline]] inline double tree_stage_sum(const cascade& c, std::size_t s, GoesLeft&& goes_left) {
+    double t = 0;
+    const auto& stage = c.stages[s];
+    for (int k = 0; k < stage.tree_count; ++k) {
+        const auto& tree = c.trees[static_cast<std::size_t>(stage.first_tree + k)];
+        int idx = 0;
+        do {
+            const auto ni = static_cast<std::size_t>(tree.first_node + idx);
+            idx = goes_left(ni) ? c.nodes[ni].left : c.nodes[ni].right;
+        } while (idx > 0);
+        t += static_cast<double>(c.leaves[static_cast<std::size_t>(tree.first_leaf - idx)]);
+    }
+    return t;
+}
+
 /// Runs the cascade at the window whose top-left integral entry is `w`. Returns OpenCV's runAt
 /// code: 1 passed, -k rejected at stage k (0 for stage 0), -1 also for a failed variance test
 /// (`variance_failed` tells the two apart); `sum` receives the last stage sum.
 inline int run(const program& p, const std::uint32_t* w, double& sum, bool& variance_failed) {
     const cascade& c = *p.source;
     variance_failed = false;
-    const std::size_t stages = c.stages.size();
     if (c.kind == feature_kind::haar) {
         float vnf = 1.f;
         if (!variance_factor(p, w, vnf)) {
@@ -274,87 +308,42 @@ inline int run(const program& p, const std::uint32_t* w, double& sum, bool& vari
         }
         if (p.stumps) {
             const haar_stump* st = p.haar_stumps.data();
-            double t = 0;
-            for (std::size_t s = 0; s < stages; ++s) {
-                t = 0;
-                const int n = c.stages[s].tree_count;
-                for (int i = 0; i < n; ++i, ++st) {
+            return run_stages(p, sum, [&](std::size_t s) {
+                double t = 0;
+                for (int i = 0; i < c.stages[s].tree_count; ++i, ++st) {
                     const float v = haar_value(st->f, w) * vnf;
                     t += v < st->threshold ? st->left : st->right;
                 }
-                if (t < p.stage_threshold[s]) {
-                    sum = t;
-                    return -static_cast<int>(s);
-                }
-            }
-            sum = t;
-            return 1;
+                return t;
+            });
         }
-        double t = 0;
-        for (std::size_t s = 0; s < stages; ++s) {
-            t = 0;
-            const auto& stage = c.stages[s];
-            for (int k = 0; k < stage.tree_count; ++k) {
-                const auto& tree = c.trees[static_cast<std::size_t>(stage.first_tree + k)];
-                int idx = 0;
-                do {
-                    const auto& node = c.nodes[static_cast<std::size_t>(tree.first_node + idx)];
-                    const float v = haar_value(p.haar[static_cast<std::size_t>(node.feature)], w) * vnf;
-                    idx = v < node.threshold ? node.left : node.right;
-                } while (idx > 0);
-                t += static_cast<double>(c.leaves[static_cast<std::size_t>(tree.first_leaf - idx)]);
-            }
-            if (t < p.stage_threshold[s]) {
-                sum = t;
-                return -static_cast<int>(s);
-            }
-        }
-        sum = t;
-        return 1;
+        return run_stages(p, sum, [&](std::size_t s) {
+            return tree_stage_sum(c, s, [&](std::size_t ni) {
+                const auto& node = c.nodes[ni];
+                return haar_value(p.haar[static_cast<std::size_t>(node.feature)], w) * vnf < node.threshold;
+            });
+        });
     }
-    // LBP
+    // LBP: a node goes left when the feature's code is in its category subset.
     if (p.stumps) {
         const lbp_stump* st = p.lbp_stumps.data();
-        double t = 0;
-        for (std::size_t s = 0; s < stages; ++s) {
-            t = 0;
-            const int n = c.stages[s].tree_count;
-            for (int i = 0; i < n; ++i, ++st) {
+        return run_stages(p, sum, [&](std::size_t s) {
+            double t = 0;
+            for (int i = 0; i < c.stages[s].tree_count; ++i, ++st) {
                 const int code = lbp_value(st->f, w);
                 t += (st->subset[code >> 5] & (1u << (code & 31))) ? st->left : st->right;
             }
-            if (t < p.stage_threshold[s]) {
-                sum = t;
-                return -static_cast<int>(s);
-            }
-        }
-        sum = t;
-        return 1;
+            return t;
+        });
     }
     const std::size_t words = static_cast<std::size_t>(c.subset_words());
-    double t = 0;
-    for (std::size_t s = 0; s < stages; ++s) {
-        t = 0;
-        const auto& stage = c.stages[s];
-        for (int k = 0; k < stage.tree_count; ++k) {
-            const auto& tree = c.trees[static_cast<std::size_t>(stage.first_tree + k)];
-            int idx = 0;
-            do {
-                const auto ni = static_cast<std::size_t>(tree.first_node + idx);
-                const auto& node = c.nodes[ni];
-                const int code = lbp_value(p.lbp[static_cast<std::size_t>(node.feature)], w);
-                const auto word = static_cast<std::uint32_t>(c.subsets[ni * words + static_cast<std::size_t>(code >> 5)]);
-                idx = (word & (1u << (code & 31))) ? node.left : node.right;
-            } while (idx > 0);
-            t += static_cast<double>(c.leaves[static_cast<std::size_t>(tree.first_leaf - idx)]);
-        }
-        if (t < p.stage_threshold[s]) {
-            sum = t;
-            return -static_cast<int>(s);
-        }
-    }
-    sum = t;
-    return 1;
+    return run_stages(p, sum, [&](std::size_t s) {
+        return tree_stage_sum(c, s, [&](std::size_t ni) {
+            const int code = lbp_value(p.lbp[static_cast<std::size_t>(c.nodes[ni].feature)], w);
+            const auto word = static_cast<std::uint32_t>(c.subsets[ni * words + static_cast<std::size_t>(code >> 5)]);
+            return (word & (1u << (code & 31))) != 0;
+        });
+    });
 }
 
 /// Resizes `image` to the level and fills the integral planes (stride p.stride).
