@@ -9,6 +9,10 @@
 constexpr long long fuzz_max_pixels = 1LL << 22;
 
 VIGIL_FUZZ_TARGET({
-    const auto img = vigil::decode_rgb(std::span<const unsigned char>(data, size), "fuzz input", fuzz_max_pixels);
-    if (static_cast<long long>(img.width()) * img.height() > fuzz_max_pixels) __builtin_trap();
+    const std::span<const unsigned char> bytes(data, size);
+    const auto img = vigil::decode_rgb(bytes, "fuzz input", fuzz_max_pixels);
+    if (img.width() <= 0 || img.height() <= 0 || static_cast<long long>(img.width()) * img.height() > fuzz_max_pixels)
+        __builtin_trap();
+    const auto grey = vigil::decode_gray(bytes, "fuzz input", fuzz_max_pixels);  // the other channel count
+    if (grey.width() != img.width() || grey.height() != img.height()) __builtin_trap();
 })

@@ -77,3 +77,13 @@ TEST_CASE("image_file: PNM header numbers that overflow an int are rejected (fuz
     const auto ok_bytes = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(ok.data()), ok.size());
     CHECK(decode_rgb(ok_bytes, "ok.pgm").width() == 3);
 }
+
+TEST_CASE("image_file: a PNM of width or height 0 is an error, not an empty copy (fuzzer finding)") {
+    // stb_image decodes "P6 0 2 255" to a pixel buffer of 0x2; copying rows of it into an image
+    // without pixels passed a null pointer to memcpy.
+    for (const std::string& text : {std::string("P6\n0 2\n255\n") + std::string(6, '\x01'), std::string("P5\n3 0\n255\n")}) {
+        const auto bytes = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+        CHECK_THROWS_WITH(decode_rgb(bytes, "empty.ppm"), Catch::Contains("empty.ppm declares an empty"));
+        CHECK_THROWS_WITH(decode_gray(bytes, "empty.ppm"), Catch::Contains("empty.ppm declares an empty"));
+    }
+}

@@ -126,6 +126,11 @@ inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, con
     if (!out.data)
         fail("decode_image: " + name + " is not a decodable PNG/JPEG/BMP/PNM/TGA image (" +
              std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown reason") + ")");
+    // stb accepts a PNM header of width or height 0 (found by fuzzing) and returns a pixel
+    // buffer for it; an image with no pixels is no image.
+    if (out.width <= 0 || out.height <= 0)
+        fail("decode_image: " + name + " declares an empty " + std::to_string(out.width) + "x" +
+             std::to_string(out.height) + " image");
     return out;
 }
 
@@ -149,6 +154,13 @@ image<Pixel> to_image(const stb_pixels& px) {
     return detail::to_image<rgb8>(detail::decode(bytes, 3, name, max_pixels));
 }
 
+/// Decodes an encoded image held in memory to 8-bit grey, with stb's grey weights for colour
+/// images (see read_gray). Errors and `max_pixels` as decode_rgb.
+[[nodiscard]] inline image<gray8> decode_gray(std::span<const unsigned char> bytes, const std::string& name = "buffer",
+                                              long long max_pixels = image_file_max_pixels) {
+    return detail::to_image<gray8>(detail::decode(bytes, 1, name, max_pixels));
+}
+
 /// Reads an image file as 8-bit RGB (grey files are replicated to three channels).
 /// Throws vigil::error naming the file when it is missing, empty or not decodable.
 [[nodiscard]] inline image<rgb8> read_rgb(const std::filesystem::path& path) {
@@ -159,8 +171,7 @@ image<Pixel> to_image(const stb_pixels& px) {
 /// (77 R + 150 G + 29 B) >> 8 — NOT OpenCV's: for cv::imread(IMREAD_GRAYSCALE)-compatible grey, read
 /// RGB and convert with vigil::rgb_to_gray (vigil/core/color.hpp).
 [[nodiscard]] inline image<gray8> read_gray(const std::filesystem::path& path) {
-    const std::string bytes = detail::read_image_bytes(path, "read_gray");
-    return detail::to_image<gray8>(detail::decode(as_bytes(bytes), 1, in_quotes(path.string()), image_file_max_pixels));
+    return decode_gray(as_bytes(detail::read_image_bytes(path, "read_gray")), in_quotes(path.string()));
 }
 
 namespace detail {
