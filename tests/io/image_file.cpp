@@ -6,6 +6,9 @@
 #include <vigil/io/image_file.hpp>
 
 #include "test_data.hpp"
+#if VIGIL_HAVE_OPENCV
+#include <opencv2/imgcodecs.hpp>
+#endif
 
 using namespace vigil;
 
@@ -87,3 +90,41 @@ TEST_CASE("image_file: a PNM of width or height 0 is an error, not an empty copy
         CHECK_THROWS_WITH(decode_gray(bytes, "empty.ppm"), Catch::Contains("empty.ppm declares an empty"));
     }
 }
+
+TEST_CASE("image_file: a JPEG Huffman table of more than 256 codes is rejected (fuzzer finding)") {
+    // SOI, then a DHT segment (length 0x13 + 2 = 21) whose 16 code counts are 255 + 2 = 257:
+    // stb_image would write the 257th code length past its 257-entry table (out of bounds).
+    std::string jpeg = "\xFF\xD8\xFF\xC4";
+    jpeg += std::string("\x00\x15\x00", 3);
+    jpeg += std::string("\xFF\x02", 2) + std::string(14, '\0');
+    const auto bytes = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(jpeg.data()), jpeg.size());
+    CHECK_THROWS_WITH(decode_rgb(bytes, "dht.jpg"), Catch::Contains("dht.jpg has a JPEG Huffman table of 257 codes at byte 6"));
+    // 256 codes is the most a table can have: not rejected by this check (stb then fails on the
+    // truncated file with its own message).
+    jpeg[8] = '\x01';  // counts 255 + 1
+    const auto ok = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(jpeg.data()), jpeg.size());
+    CHECK_THROWS_WITH(decode_rgb(ok, "dht.jpg"), !Catch::Contains("Huffman table"));
+}
+
+#if VIGIL_HAVE_OPENCV
+TEST_CASE("image_file: every real JPEG still decodes, to the size OpenCV reads") {
+    const auto root = vigil_test::data_root();
+    if (!root) return vigil_test::skipped("no data folder");
+    int checked = 0;
+    for (const char* folder : {"dlib_faces_landmarks", "udacity_highway_rear", "dlib_dashcam_cars", "debian_free_images"}) {
+        if (!std::filesystem::is_directory(*root / folder)) continue;
+        for (const auto& e : std::filesystem::recursive_directory_iterator(*root / folder)) {
+            const auto ext = e.path().extension();
+            if (ext != ".jpg" && ext != ".jpeg" && ext != ".JPG") continue;
+            INFO(e.path().string());
+            const cv::Mat theirs = cv::imread(e.path().string(), cv::IMREAD_COLOR);
+            if (theirs.empty()) continue;
+            const auto ours = read_rgb(e.path());
+            CHECK(ours.width() == theirs.cols);
+            CHECK(ours.height() == theirs.rows);
+            ++checked;
+        }
+    }
+    CHECK(checked >= 20);
+}
+#endif

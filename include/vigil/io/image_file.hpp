@@ -109,10 +109,67 @@ inline void check_pnm_header(std::span<const unsigned char> bytes, const std::st
     }
 }
 
+/// stb_image (Debian's 2022 copy) builds a JPEG Huffman table from the 16 code counts of a DHT
+/// segment without checking that they sum to at most 256: more codes write past its 257-entry
+/// size table (found by fuzzing). We walk the JPEG's markers the way stb reads them - padding
+/// bytes skipped between segments, the entropy-coded data after each SOS skipped up to the next
+/// marker (FF 00 stuffing and RSTn are data) - and reject any table with more than 256 codes.
+/// Every table stb could read is checked; a file where one of them is corrupt is corrupt anyway.
+inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const std::string& name) {
+    const std::size_t size = b.size();
+    if (size < 2 || b[0] != 0xFF || b[1] != 0xD8) return;
+    const auto at = [&](std::size_t k) -> unsigned { return k < size ? b[k] : 0u; };  // stb reads 0 past the end
+    std::size_t i = 2;
+    while (i < size) {
+        if (b[i] != 0xFF) {  // padding between segments
+            ++i;
+            continue;
+        }
+        while (i < size && b[i] == 0xFF) ++i;  // fill bytes
+        if (i >= size) return;
+        const unsigned marker = b[i++];
+        if (marker == 0xD9) return;                                                     // EOI
+        if (marker == 0x00 || marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) continue;  // no length
+        const std::size_t length = at(i) << 8 | at(i + 1);
+        if (marker == 0xC4) {  // DHT: tables one after another, as stb's loop reads them
+            long long left = static_cast<long long>(length) - 2;
+            std::size_t p = i + 2;
+            while (left > 0 && p < size) {
+                unsigned codes = 0;
+                for (std::size_t k = 1; k <= 16; ++k) codes += at(p + k);
+                if (codes > 256)
+                    fail("decode_image: " + name + " has a JPEG Huffman table of " + std::to_string(codes) +
+                         " codes at byte " + std::to_string(p) + ", at most 256 are possible");
+                p += 17 + codes;
+                left -= 17 + static_cast<long long>(codes);
+            }
+        }
+        i += length;
+        if (marker == 0xDA) {  // SOS: entropy-coded data up to the next marker
+            while (i < size) {
+                if (b[i] != 0xFF) {
+                    ++i;
+                    continue;
+                }
+                std::size_t j = i + 1;
+                while (j < size && b[j] == 0xFF) ++j;
+                if (j >= size) return;
+                if (b[j] == 0x00 || (b[j] >= 0xD0 && b[j] <= 0xD7)) {  // stuffed 0xFF or a restart marker
+                    i = j + 1;
+                    continue;
+                }
+                i = j - 1;  // the FF before the marker: the outer loop reads it
+                break;
+            }
+        }
+    }
+}
+
 inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
                          long long max_pixels) {
     if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) fail("decode_image: " + name + " is larger than 2 GiB");
     check_pnm_header(bytes, name);
+    check_jpeg_huffman_tables(bytes, name);
     int declared_width = 0, declared_height = 0, declared_channels = 0;
     if (stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &declared_width, &declared_height,
                               &declared_channels) &&
