@@ -128,3 +128,32 @@ TEST_CASE("image_file: every real JPEG still decodes, to the size OpenCV reads")
     CHECK(checked >= 20);
 }
 #endif
+
+TEST_CASE("image_file: 16-bit PNM samples are read big-endian and scaled to 8 bits (fuzzer finding)") {
+    // stb_image read these samples in host byte order (0x1234 became 0x34) and overran its buffer
+    // converting channels. Hand values, round(s * 255 / maxval):
+    //   0x1234 = 4660 -> 18.13 -> 18 (0x12); 0x5678 = 22136 -> 86; 0x9ABC = 39612 -> 154;
+    //   grey (77 R + 150 G + 29 B) >> 8 = (1386 + 12900 + 4466) >> 8 = 73.
+    const std::string p6 = std::string("P6\n1 1\n65535\n") + std::string("\x12\x34\x56\x78\x9A\xBC", 6);
+    const auto b6 = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(p6.data()), p6.size());
+    CHECK(decode_rgb(b6)(0, 0) == rgb8{18, 86, 154});
+    CHECK(decode_gray(b6)(0, 0) == 73);
+    // maxval 1000: 1000 -> 255, 500 -> 127.5 -> 128 (halves round up), 2000 is clamped to 1000.
+    const std::string p5 = std::string("P5\n3 1\n1000\n") + std::string("\x03\xE8\x01\xF4\x07\xD0", 6);
+    const auto b5 = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(p5.data()), p5.size());
+    const auto g = decode_gray(b5);
+    CHECK(g(0, 0) == 255);
+    CHECK(g(1, 0) == 128);
+    CHECK(g(2, 0) == 255);
+    CHECK(decode_rgb(b5)(1, 0) == rgb8{128, 128, 128});
+}
+
+TEST_CASE("image_file: a PNM with missing pixel data is an error, not uninitialised pixels") {
+    // 2x2 grey needs 4 bytes after the header; stb would return uninitialised memory for the 4th.
+    const std::string text = std::string("P5\n2 2\n255\n") + std::string(3, '\x07');
+    const auto bytes = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+    CHECK_THROWS_WITH(decode_gray(bytes, "short.pgm"), Catch::Contains("short.pgm is a truncated PNM: 3 bytes of pixel data, 4 expected"));
+    const std::string p16 = std::string("P6\n1 1\n65535\n") + std::string(5, '\x07');
+    const auto b16 = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(p16.data()), p16.size());
+    CHECK_THROWS_WITH(decode_rgb(b16, "short.ppm"), Catch::Contains("5 bytes of pixel data, 6 expected"));
+}

@@ -11,8 +11,10 @@
 // OpenCV): compare detectors on the same decoded pixels, not on the same file.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -72,6 +74,7 @@ inline std::string read_image_bytes(const std::filesystem::path& path, const cha
 struct stb_pixels {
     std::unique_ptr<unsigned char, void (*)(void*)> data{nullptr, stbi_image_free};
     int width = 0, height = 0;
+    int channels = 0;  // of `data`: the channels asked for, or the file's own (16-bit PNM)
 };
 
 inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
@@ -85,13 +88,31 @@ inline constexpr long long image_file_max_pixels = 1LL << 27;
 
 namespace detail {
 
-/// stb_image's PNM reader accumulates header numbers in an int without an overflow check
-/// (undefined behaviour, found by fuzzing): we read the width, height and maximum value of a P5/P6
-/// header first, with the same whitespace and comment rules, and reject numbers above 2^24.
-inline void check_pnm_header(std::span<const unsigned char> bytes, const std::string& name) {
-    if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '6')) return;
+/// What check_pnm_header read of a P5/P6 header.
+struct pnm_header {
+    bool present = false;
+    long long width = 0, height = 0, maxval = 0;
+    int channels = 0;
+    std::size_t data = 0;  // offset of the first sample
+};
+
+/// Guards in front of stb_image's PNM reader (Debian's 2022 copy), all found by fuzzing:
+/// - it accumulates header numbers in an int without an overflow check (undefined behaviour):
+///   numbers above 2^24 are rejected;
+/// - it does not check that the pixel data is all there and returns the rest of its buffer
+///   uninitialised: a file shorter than width x height x channels x (1 or 2) bytes is rejected;
+/// - with maxval > 255 (16-bit samples) it reads the big-endian samples in host order (garbage
+///   on x86) and overruns its buffer when it converts channels: decode reads such files itself
+///   (decode_pnm16).
+/// Also the pixel limit of decode, before anything else. The header is read with stb's rules: whitespace and '#' comments before each number, the data
+/// starting one character after the maximum value.
+inline pnm_header check_pnm_header(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
+    pnm_header h;
+    if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '6')) return h;
+    h.present = true;
     std::size_t i = 2;
-    for (int field = 0; field < 3; ++field) {
+    long long* fields[3] = {&h.width, &h.height, &h.maxval};
+    for (long long* field : fields) {
         for (;;) {  // whitespace and '#' comments before each number
             while (i < bytes.size() && (bytes[i] == ' ' || (bytes[i] >= '\t' && bytes[i] <= '\r'))) ++i;
             if (i < bytes.size() && bytes[i] == '#') {
@@ -106,7 +127,40 @@ inline void check_pnm_header(std::span<const unsigned char> bytes, const std::st
             if (value > (1LL << 24))
                 fail("decode_image: " + name + " has a PNM header number above 2^24 (width, height or maximum value)");
         }
+        *field = value;
     }
+    if (h.width * h.height > max_pixels)
+        fail("decode_image: " + name + " declares " + std::to_string(h.width) + "x" + std::to_string(h.height) +
+             " pixels, more than the limit of " + std::to_string(max_pixels));
+    if (h.maxval <= 0 || h.maxval > 65535) return h;  // stb rejects these itself
+    h.channels = bytes[1] == '6' ? 3 : 1;
+    h.data = i + 1;
+    const long long sample = h.maxval > 255 ? 2 : 1;
+    const long long needed = h.width * h.height * h.channels * sample;  // < 2^24 * 2^24 * 6: no overflow
+    const long long have = static_cast<long long>(bytes.size()) - static_cast<long long>(i) - 1;
+    if (have < needed)
+        fail("decode_image: " + name + " is a truncated PNM: " + std::to_string(std::max(have, 0LL)) +
+             " bytes of pixel data, " + std::to_string(needed) + " expected");
+    return h;
+}
+
+/// A 16-bit P5/P6 (maxval 256..65535, checked complete by check_pnm_header): big-endian samples
+/// scaled to 8 bits, round(s * 255 / maxval).
+inline stb_pixels decode_pnm16(std::span<const unsigned char> bytes, const pnm_header& h, const std::string& name) {
+    if (h.width <= 0 || h.height <= 0)
+        fail("decode_image: " + name + " declares an empty " + std::to_string(h.width) + "x" + std::to_string(h.height) + " image");
+    const auto count = static_cast<std::size_t>(h.width * h.height * h.channels);
+    stb_pixels out;
+    out.data = {static_cast<unsigned char*>(std::malloc(count)), std::free};
+    if (!out.data) fail("decode_image: " + name + ": out of memory");
+    for (std::size_t k = 0; k < count; ++k) {
+        const long long v = bytes[h.data + 2 * k] << 8 | bytes[h.data + 2 * k + 1];
+        out.data.get()[k] = static_cast<unsigned char>((std::min(v, h.maxval) * 255 + h.maxval / 2) / h.maxval);
+    }
+    out.width = static_cast<int>(h.width);
+    out.height = static_cast<int>(h.height);
+    out.channels = h.channels;
+    return out;
 }
 
 /// stb_image (Debian's 2022 copy) builds a JPEG Huffman table from the 16 code counts of a DHT
@@ -168,8 +222,9 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
 inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
                          long long max_pixels) {
     if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) fail("decode_image: " + name + " is larger than 2 GiB");
-    check_pnm_header(bytes, name);
+    const pnm_header pnm = check_pnm_header(bytes, name, max_pixels);
     check_jpeg_huffman_tables(bytes, name);
+    if (pnm.present && pnm.maxval > 255 && pnm.maxval <= 65535) return decode_pnm16(bytes, pnm, name);
     int declared_width = 0, declared_height = 0, declared_channels = 0;
     if (stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &declared_width, &declared_height,
                               &declared_channels) &&
@@ -180,6 +235,7 @@ inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, con
     int file_channels = 0;
     out.data.reset(stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &out.width, &out.height,
                                          &file_channels, channels));
+    out.channels = channels;
     if (!out.data)
         fail("decode_image: " + name + " is not a decodable PNG/JPEG/BMP/PNM/TGA image (" +
              std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown reason") + ")");
@@ -194,11 +250,25 @@ inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, con
 template <class Pixel>
 image<Pixel> to_image(const stb_pixels& px) {
     image<Pixel> img(px.width, px.height);
-    const auto* src = reinterpret_cast<const Pixel*>(px.data.get());
     const image_view<Pixel> out = img.view();
-    for (int y = 0; y < px.height; ++y)
-        std::memcpy(static_cast<void*>(out.row_ptr(y)), src + std::size_t(y) * std::size_t(px.width),
-                    std::size_t(px.width) * sizeof(Pixel));
+    const auto width = static_cast<std::size_t>(px.width);
+    const int want = static_cast<int>(sizeof(Pixel));
+    for (int y = 0; y < px.height; ++y) {
+        const unsigned char* src = px.data.get() + std::size_t(y) * width * static_cast<std::size_t>(px.channels);
+        Pixel* row = out.row_ptr(y);
+        if (px.channels == want) {
+            std::memcpy(static_cast<void*>(row), src, width * sizeof(Pixel));
+        } else if (px.channels == 1 && want == 3) {  // grey to RGB: replicated, as stb converts
+            for (std::size_t x = 0; x < width; ++x) std::memset(static_cast<void*>(row + x), src[x], 3);
+        } else if (px.channels == 3 && want == 1) {  // RGB to grey with stb's weights (stbi__compute_y)
+            for (std::size_t x = 0; x < width; ++x) {
+                const unsigned char* p = src + 3 * x;
+                std::memset(static_cast<void*>(row + x), (p[0] * 77 + p[1] * 150 + p[2] * 29) >> 8, 1);
+            }
+        } else {
+            fail("decode_image: cannot convert " + std::to_string(px.channels) + " channels to " + std::to_string(want));
+        }
+    }
     return img;
 }
 
