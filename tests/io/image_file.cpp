@@ -99,6 +99,11 @@ TEST_CASE("image_file: a JPEG Huffman table of more than 256 codes is rejected (
     jpeg += std::string("\xFF\x02", 2) + std::string(14, '\0');
     const auto bytes = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(jpeg.data()), jpeg.size());
     CHECK_THROWS_WITH(decode_rgb(bytes, "dht.jpg"), Catch::Contains("dht.jpg has a JPEG Huffman table of 257 codes at byte 6"));
+    // stb also takes FF FF D8 as the start of a JPEG (fill bytes before SOI): so does the check.
+    std::string filled = jpeg;
+    filled.insert(0, 1, '\xFF');
+    const auto filled_bytes = std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(filled.data()), filled.size());
+    CHECK_THROWS_WITH(decode_rgb(filled_bytes, "dht.jpg"), Catch::Contains("Huffman table of 257 codes at byte 7"));
     // 256 codes is the most a table can have: not rejected by this check (stb then fails on the
     // truncated file with its own message).
     jpeg[8] = '\x01';  // counts 255 + 1

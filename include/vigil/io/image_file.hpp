@@ -171,9 +171,13 @@ inline stb_pixels decode_pnm16(std::span<const unsigned char> bytes, const pnm_h
 /// Every table stb could read is checked; a file where one of them is corrupt is corrupt anyway.
 inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const std::string& name) {
     const std::size_t size = b.size();
-    if (size < 2 || b[0] != 0xFF || b[1] != 0xD8) return;
+    // SOI as stb finds it: FF, any number of FF fill bytes, D8 (found by fuzzing: FF FF D8).
+    std::size_t i = 0;
+    if (size < 2 || b[0] != 0xFF) return;
+    while (i < size && b[i] == 0xFF) ++i;
+    if (i >= size || b[i] != 0xD8) return;
+    ++i;
     const auto at = [&](std::size_t k) -> unsigned { return k < size ? b[k] : 0u; };  // stb reads 0 past the end
-    std::size_t i = 2;
     while (i < size) {
         if (b[i] != 0xFF) {  // padding between segments
             ++i;
