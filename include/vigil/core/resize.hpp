@@ -118,15 +118,53 @@ inline linear_row make_linear_row(int dy, double scale_y, int sh) {
             round_half_even(fy * static_cast<float>(coef_scale))};
 }
 
+/// The two horizontally interpolated source rows that destination rows blend, in two buffers.
+/// Walking down, a source row is interpolated once: the row still needed moves from the second
+/// buffer to the first instead of being interpolated again. `fill(r, out)` interpolates row r.
+template <class T>
+struct source_rows {
+    T* row[2];
+    int held[2] = {-1, -1};
+
+    template <class Fill>
+    void hold_first(int r, Fill& fill) {
+        if (held[0] == r) return;
+        if (held[1] == r) {
+            std::swap(row[0], row[1]);
+            std::swap(held[0], held[1]);
+        } else {
+            fill(r, row[0]);
+            held[0] = r;
+        }
+    }
+    template <class Fill>
+    void hold(int r0, int r1, Fill& fill) {
+        hold_first(r0, fill);
+        if (held[1] != r1) {
+            fill(r1, row[1]);
+            held[1] = r1;
+        }
+    }
+};
+
+/// INTER_LINEAR's walk down the destination, for either kernel set: row dy blends source rows
+/// r0, r1 with weights b0, b1 (make_linear_row); `blend(h0, h1, b0, b1, dy)` writes it.
+template <class T, class Fill, class Blend>
+void linear_rows(int sh, int dh, source_rows<T> rows, Fill fill, Blend blend) {
+    const double scale_y = 1.0 / (static_cast<double>(dh) / sh);
+    for (int dy = 0; dy < dh; ++dy) {
+        const linear_row r = make_linear_row(dy, scale_y, sh);
+        rows.hold(r.r0, r.r1, fill);
+        blend(rows.row[0], rows.row[1], r.b0, r.b1, dy);
+    }
+}
+
 /// INTER_LINEAR, portable loops (the reference for the vector kernels).
 inline void resize_linear_portable(image_view<const gray8> src, image_view<gray8> dst) {
     constexpr int coef_scale = 2048;
-    const int sh = src.height(), dw = dst.width(), dh = dst.height();
-    const double scale_y = 1.0 / (static_cast<double>(dh) / sh);
+    const int dw = dst.width();
     const linear_columns c = make_linear_columns(src.width(), dw);
-
-    std::vector<int> rows(static_cast<std::size_t>(dw) * 2);
-    int row_of[2] = {-1, -1};  // which source row each buffer holds
+    std::vector<int> buffer(static_cast<std::size_t>(dw) * 2);
     const auto horizontal = [&](int sy, int* out) {
         const gray8* s = src.row_ptr(sy);
         int dx = 0;
@@ -136,19 +174,12 @@ inline void resize_linear_portable(image_view<const gray8> src, image_view<gray8
         }
         for (; dx < dw; ++dx) out[dx] = s[c.offset[static_cast<std::size_t>(dx)]] * coef_scale;
     };
-    int* s0 = rows.data();
-    int* s1 = rows.data() + dw;
-    for (int dy = 0; dy < dh; ++dy) {
-        const linear_row r = make_linear_row(dy, scale_y, sh);
-        if (row_of[0] != r.r0) {
-            if (row_of[1] == r.r0) std::swap(s0, s1), std::swap(row_of[0], row_of[1]);
-            else horizontal(r.r0, s0), row_of[0] = r.r0;
-        }
-        if (row_of[1] != r.r1) horizontal(r.r1, s1), row_of[1] = r.r1;
+    const auto blend = [&](const int* s0, const int* s1, int b0, int b1, int dy) {
         gray8* d = dst.row_ptr(dy);
         for (int x = 0; x < dw; ++x)
-            d[x] = static_cast<gray8>((((r.b0 * (s0[x] >> 4)) >> 16) + ((r.b1 * (s1[x] >> 4)) >> 16) + 2) >> 2);
-    }
+            d[x] = static_cast<gray8>((((b0 * (s0[x] >> 4)) >> 16) + ((b1 * (s1[x] >> 4)) >> 16) + 2) >> 2);
+    };
+    linear_rows(src.height(), dst.height(), source_rows<int>{{buffer.data(), buffer.data() + dw}}, horizontal, blend);
 }
 
 /// INTER_LINEAR_EXACT's per-axis table (columns or rows): offset of the first source sample and
@@ -187,6 +218,28 @@ inline exact_axis make_exact_axis(int source, int target) {
     return a;
 }
 
+/// INTER_LINEAR_EXACT's walk down the destination, for either kernel set: rows above the first
+/// source centre copy row 0 (`copy(h, dy)`), rows from `last` on copy row sh - 1, the rest blend
+/// rows offset, offset + 1 (`blend(h0, h1, w0, w1, dy)`).
+template <class Fill, class Blend, class Copy>
+void exact_rows(const exact_axis& ay, int sh, int dh, source_rows<std::uint16_t> rows, Fill fill, Blend blend,
+                Copy copy) {
+    int dy = 0;
+    for (; dy < std::min(ay.first, dh); ++dy) {
+        rows.hold_first(0, fill);
+        copy(rows.row[0], dy);
+    }
+    for (; dy < ay.last; ++dy) {
+        const std::size_t i = static_cast<std::size_t>(dy);
+        rows.hold(ay.offset[i], ay.offset[i] + 1, fill);
+        blend(rows.row[0], rows.row[1], ay.w0[i], ay.w1[i], dy);
+    }
+    for (; dy < dh; ++dy) {
+        rows.hold_first(sh - 1, fill);
+        copy(rows.row[0], dy);
+    }
+}
+
 /// INTER_LINEAR_EXACT, portable loops (the reference for the vector kernels).
 inline void resize_linear_exact_portable(image_view<const gray8> src, image_view<gray8> dst) {
     const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
@@ -204,38 +257,15 @@ inline void resize_linear_exact_portable(image_view<const gray8> src, image_view
         for (; dx < dw; ++dx) out[dx] = static_cast<std::uint16_t>(tail << 8);
     };
     std::vector<std::uint16_t> buffer(static_cast<std::size_t>(dw) * 2);
-    std::uint16_t* h0 = buffer.data();
-    std::uint16_t* h1 = buffer.data() + dw;
-    int held0 = -1, held1 = -1;
     const auto copy_row = [&](const std::uint16_t* h, int dy) {
         gray8* d = dst.row_ptr(dy);
         for (int x = 0; x < dw; ++x) d[x] = static_cast<gray8>((h[x] + 128) >> 8);
     };
-    int dy = 0;
-    if (ay.first > 0) {
-        horizontal(0, h0), held0 = 0;
-        for (; dy < std::min(ay.first, dh); ++dy) copy_row(h0, dy);
-    }
-    for (; dy < ay.last; ++dy) {
-        const std::size_t i = static_cast<std::size_t>(dy);
-        const int r0 = ay.offset[i];
-        if (held0 != r0) {
-            if (held1 == r0) std::swap(h0, h1), std::swap(held0, held1);
-            else horizontal(r0, h0), held0 = r0;
-        }
-        if (held1 != r0 + 1) horizontal(r0 + 1, h1), held1 = r0 + 1;
-        const std::uint32_t w0 = ay.w0[i], w1 = ay.w1[i];
+    const auto blend = [&](const std::uint16_t* h0, const std::uint16_t* h1, std::uint32_t w0, std::uint32_t w1, int dy) {
         gray8* d = dst.row_ptr(dy);
-        for (int x = 0; x < dw; ++x)
-            d[x] = static_cast<gray8>((h0[x] * w0 + h1[x] * w1 + 32768u) >> 16);
-    }
-    if (dy < dh) {
-        if (held0 != sh - 1) {
-            if (held1 == sh - 1) std::swap(h0, h1), std::swap(held0, held1);
-            else horizontal(sh - 1, h0), held0 = sh - 1;
-        }
-        for (; dy < dh; ++dy) copy_row(h0, dy);
-    }
+        for (int x = 0; x < dw; ++x) d[x] = static_cast<gray8>((h0[x] * w0 + h1[x] * w1 + 32768u) >> 16);
+    };
+    exact_rows(ay, sh, dh, {{buffer.data(), buffer.data() + dw}}, horizontal, blend, copy_row);
 }
 
 #if VIGIL_RESIZE_SSE2
@@ -269,9 +299,8 @@ inline const resize_kernels& resize_kernels_avx2() { return resize_kernels_sse2(
 /// form, s[sw - 1] * 2048 = s[sw - 2] * 0 + s[sw - 1] * 2048, so one kernel covers the row; the
 /// buffers hold the horizontal sums already shifted right by 4 (the vertical pass's first step).
 inline void resize_linear_vector(image_view<const gray8> src, image_view<gray8> dst, const resize_kernels& k) {
-    const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
+    const int sw = src.width(), dw = dst.width();
     const int padded = resize_padded(dw);
-    const double scale_y = 1.0 / (static_cast<double>(dh) / sh);
     const linear_columns c = make_linear_columns(sw, dw);
     resize_columns columns;
     std::vector<int>& offset = columns.offset;
@@ -290,19 +319,12 @@ inline void resize_linear_vector(image_view<const gray8> src, image_view<gray8> 
     }
     columns.plan(sw);
     const int stride = padded + resize_block;  // slack for the 32-entry AVX2 vertical steps
-    std::vector<std::int16_t> rows(static_cast<std::size_t>(stride) * 2);
-    std::int16_t* s0 = rows.data();
-    std::int16_t* s1 = rows.data() + stride;
-    int held0 = -1, held1 = -1;
-    for (int dy = 0; dy < dh; ++dy) {
-        const linear_row r = make_linear_row(dy, scale_y, sh);
-        if (held0 != r.r0) {
-            if (held1 == r.r0) std::swap(s0, s1), std::swap(held0, held1);
-            else k.linear_h(src.row_ptr(r.r0), columns, alpha.data(), s0, padded), held0 = r.r0;
-        }
-        if (held1 != r.r1) k.linear_h(src.row_ptr(r.r1), columns, alpha.data(), s1, padded), held1 = r.r1;
-        k.linear_v(s0, s1, r.b0, r.b1, dst.row_ptr(dy), dw);
-    }
+    std::vector<std::int16_t> buffer(static_cast<std::size_t>(stride) * 2);
+    const auto fill = [&](int sy, std::int16_t* out) { k.linear_h(src.row_ptr(sy), columns, alpha.data(), out, padded); };
+    const auto blend = [&](const std::int16_t* h0, const std::int16_t* h1, int b0, int b1, int dy) {
+        k.linear_v(h0, h1, b0, b1, dst.row_ptr(dy), dw);
+    };
+    linear_rows(src.height(), dst.height(), source_rows<std::int16_t>{{buffer.data(), buffer.data() + stride}}, fill, blend);
 }
 
 /// INTER_LINEAR_EXACT with vector kernels; needs sw >= 2. Both borders are folded into the pair
@@ -331,34 +353,14 @@ inline void resize_linear_exact_vector(image_view<const gray8> src, image_view<g
     columns.plan(sw);
     const int stride = padded + resize_block;  // slack for the 32-entry AVX2 vertical steps
     std::vector<std::uint16_t> buffer(static_cast<std::size_t>(stride) * 2);
-    std::uint16_t* h0 = buffer.data();
-    std::uint16_t* h1 = buffer.data() + stride;
-    int held0 = -1, held1 = -1;
     const auto fill = [&](int sy, std::uint16_t* out) {
         k.exact_h(src.row_ptr(sy), columns, w0.data(), w1.data(), out, padded);
     };
-    int dy = 0;
-    if (ay.first > 0) {
-        fill(0, h0), held0 = 0;
-        for (; dy < std::min(ay.first, dh); ++dy) k.exact_copy(h0, dst.row_ptr(dy), dw);
-    }
-    for (; dy < ay.last; ++dy) {
-        const std::size_t i = static_cast<std::size_t>(dy);
-        const int r0 = ay.offset[i];
-        if (held0 != r0) {
-            if (held1 == r0) std::swap(h0, h1), std::swap(held0, held1);
-            else fill(r0, h0), held0 = r0;
-        }
-        if (held1 != r0 + 1) fill(r0 + 1, h1), held1 = r0 + 1;
-        k.exact_v(h0, h1, ay.w0[i], ay.w1[i], dst.row_ptr(dy), dw);
-    }
-    if (dy < dh) {
-        if (held0 != sh - 1) {
-            if (held1 == sh - 1) std::swap(h0, h1), std::swap(held0, held1);
-            else fill(sh - 1, h0), held0 = sh - 1;
-        }
-        for (; dy < dh; ++dy) k.exact_copy(h0, dst.row_ptr(dy), dw);
-    }
+    const auto blend = [&](const std::uint16_t* h0, const std::uint16_t* h1, int a, int b, int dy) {
+        k.exact_v(h0, h1, a, b, dst.row_ptr(dy), dw);
+    };
+    const auto copy = [&](const std::uint16_t* h, int dy) { k.exact_copy(h, dst.row_ptr(dy), dw); };
+    exact_rows(ay, sh, dh, {{buffer.data(), buffer.data() + stride}}, fill, blend, copy);
 }
 
 /// The kernel set for `kernel`, or nullptr for the portable loops; throws when a kernel is
