@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <utility>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -220,27 +221,20 @@ int main(int argc, char** argv) {
 
     // --- resize
 #if VIGIL_BENCH_RESIZE
-    {
-        // cv::resize(src, dst, Size(), 1/1.2, 1/1.2) picks 533x400 but maps with the given factor;
-        // the cascade pyramid passes the size, so both sides get the explicit size here.
-        const cv::Size size(533, 400);
+    // cv::resize(src, dst, Size(), 1/1.2, 1/1.2) picks 533x400 but maps with the given factor; the
+    // cascade pyramid passes the size, so both sides get the explicit size here. 800x600 is an
+    // upscale: each source row serves several output rows.
+    for (const auto& [size, goal] : {std::pair{cv::Size(533, 400), "  (goal >= 1x)"}, std::pair{cv::Size(800, 600), ""}}) {
         cv::Mat cv_out;
         image<gray8> out(size.width, size.height);
+        char label[96];
         const auto t = time_both([&] { run_cv_resize(vga, cv_out, size); }, [&] { run_vigil_resize(g, out); });
-        report("resize INTER_LINEAR 640x480 -> 533x400", t, same(cv_out, out.cview()), "  (goal >= 1x)");
+        std::snprintf(label, sizeof label, "resize INTER_LINEAR 640x480 -> %dx%d", size.width, size.height);
+        report(label, t, same(cv_out, out.cview()), goal);
         const auto te =
             time_both([&] { run_cv_resize_exact(vga, cv_out, size); }, [&] { run_vigil_resize_exact(g, out); });
-        report("resize INTER_LINEAR_EXACT 640x480 -> 533x400", te, same(cv_out, out.cview()), "  (goal >= 1x)");
-    }
-    {
-        const cv::Size size(800, 600);  // an upscale: each source row serves several output rows
-        cv::Mat cv_out;
-        image<gray8> out(size.width, size.height);
-        const auto t = time_both([&] { run_cv_resize(vga, cv_out, size); }, [&] { run_vigil_resize(g, out); });
-        report("resize INTER_LINEAR 640x480 -> 800x600", t, same(cv_out, out.cview()), "");
-        const auto te =
-            time_both([&] { run_cv_resize_exact(vga, cv_out, size); }, [&] { run_vigil_resize_exact(g, out); });
-        report("resize INTER_LINEAR_EXACT 640x480 -> 800x600", te, same(cv_out, out.cview()), "");
+        std::snprintf(label, sizeof label, "resize INTER_LINEAR_EXACT 640x480 -> %dx%d", size.width, size.height);
+        report(label, te, same(cv_out, out.cview()), goal);
     }
 #else
     std::printf("resize: skipped, vigil/core/resize.hpp is not in this tree\n");
