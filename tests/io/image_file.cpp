@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <vigil/io/image_file.hpp>
 
 #include "test_data.hpp"
@@ -134,23 +135,84 @@ TEST_CASE("image_file: every real JPEG still decodes, to the size OpenCV reads")
 }
 #endif
 
-TEST_CASE("image_file: 16-bit PNM samples are read big-endian and scaled to 8 bits (fuzzer finding)") {
+TEST_CASE("image_file: 16-bit PNM samples are read big-endian, 8 bits as cv::imread makes them (fuzzer finding)") {
     // stb_image read these samples in host byte order (0x1234 became 0x34) and overran its buffer
-    // converting channels. Hand values, round(s * 255 / maxval):
-    //   0x1234 = 4660 -> 18.13 -> 18 (0x12); 0x5678 = 22136 -> 86; 0x9ABC = 39612 -> 154;
-    //   grey (77 R + 150 G + 29 B) >> 8 = (1386 + 12900 + 4466) >> 8 = 73.
+    // converting channels. cv::imread keeps the high byte and does not rescale by maxval (checked
+    // against it in the next test): 0x1234 -> 0x12 = 18, 0x5678 -> 86, 0x9ABC -> 154;
+    // grey (77 R + 150 G + 29 B) >> 8 = (1386 + 12900 + 4466) >> 8 = 73.
     const std::string p6 = std::string("P6\n1 1\n65535\n") + std::string("\x12\x34\x56\x78\x9A\xBC", 6);
-    const auto b6 = as_bytes(p6);
-    CHECK(decode_rgb(b6)(0, 0) == rgb8{18, 86, 154});
-    CHECK(decode_gray(b6)(0, 0) == 73);
-    // maxval 1000: 1000 -> 255, 500 -> 127.5 -> 128 (halves round up), 2000 is clamped to 1000.
+    CHECK(decode_rgb(as_bytes(p6))(0, 0) == rgb8{18, 86, 154});
+    CHECK(decode_gray(as_bytes(p6))(0, 0) == 73);
+    // maxval 1000: 1000 = 0x03E8 -> 3, 500 = 0x01F4 -> 1, 2000 = 0x07D0 (above maxval) -> 7.
     const std::string p5 = std::string("P5\n3 1\n1000\n") + std::string("\x03\xE8\x01\xF4\x07\xD0", 6);
-    const auto b5 = as_bytes(p5);
-    const auto g = decode_gray(b5);
-    CHECK(g(0, 0) == 255);
-    CHECK(g(1, 0) == 128);
-    CHECK(g(2, 0) == 255);
-    CHECK(decode_rgb(b5)(1, 0) == rgb8{128, 128, 128});
+    const auto g = decode_gray(as_bytes(p5));
+    CHECK(g(0, 0) == 3);
+    CHECK(g(1, 0) == 1);
+    CHECK(g(2, 0) == 7);
+    CHECK(decode_rgb(as_bytes(p5))(1, 0) == rgb8{1, 1, 1});
+}
+
+#if VIGIL_HAVE_OPENCV
+TEST_CASE("image_file: PGM and PPM pixels equal cv::imread's, 8 and 16 bits, any maxval") {
+    const auto dir = std::filesystem::temp_directory_path();
+    std::mt19937 rng(3);
+    for (const int maxval : {1, 100, 255, 256, 1000, 65535})
+        for (const char kind : {'5', '6'}) {
+            const int w = 7, h = 3, channels = kind == '6' ? 3 : 1;
+            std::string file = std::string("P") + kind + "\n# vigil\n" + std::to_string(w) + " " + std::to_string(h) + "\n" +
+                               std::to_string(maxval) + "\n";
+            for (int k = 0; k < w * h * channels; ++k) {
+                const auto v = static_cast<int>(rng() % static_cast<unsigned>(maxval + 1));
+                if (maxval > 255) file += static_cast<char>(v >> 8);
+                file += static_cast<char>(v & 0xFF);
+            }
+            const auto path = dir / (std::string("vigil_pnm_") + kind + "_" + std::to_string(maxval) + (kind == '6' ? ".ppm" : ".pgm"));
+            std::ofstream(path, std::ios::binary) << file;
+            INFO(path.string());
+            const cv::Mat theirs = cv::imread(path.string(), kind == '6' ? cv::IMREAD_COLOR : cv::IMREAD_GRAYSCALE);
+            REQUIRE(theirs.rows == h);
+            int differ = 0;
+            if (kind == '6') {
+                const auto ours = read_rgb(path);
+                for (int y = 0; y < h; ++y)
+                    for (int x = 0; x < w; ++x) {
+                        const auto bgr = theirs.at<cv::Vec3b>(y, x);
+                        differ += ours(x, y) != rgb8{bgr[2], bgr[1], bgr[0]};
+                    }
+            } else {
+                const auto ours = read_gray(path);
+                for (int y = 0; y < h; ++y)
+                    for (int x = 0; x < w; ++x) differ += ours(x, y) != theirs.at<std::uint8_t>(y, x);
+            }
+            CHECK(differ == 0);
+            std::filesystem::remove(path);
+        }
+    // And the real PGMs of the data, pixel for pixel.
+    const auto yale = vigil_test::data_file("yale_faces_original/pgm");
+    if (!yale) return;
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(*yale)) {
+        const cv::Mat theirs = cv::imread(e.path().string(), cv::IMREAD_GRAYSCALE);
+        if (theirs.empty()) continue;
+        const auto ours = read_gray(e.path());
+        REQUIRE(ours.width() == theirs.cols);
+        REQUIRE(ours.height() == theirs.rows);
+        int differ = 0;
+        for (int y = 0; y < theirs.rows; ++y)
+            for (int x = 0; x < theirs.cols; ++x) differ += ours(x, y) != theirs.at<std::uint8_t>(y, x);
+        INFO(e.path().string());
+        CHECK(differ == 0);
+        ++files;
+    }
+    CHECK(files >= 100);
+}
+#endif
+
+TEST_CASE("image_file: a PNM maximum value of 0 or above 65535 is an error") {
+    const std::string zero = std::string("P5\n1 1\n0\n") + std::string(1, '\0');
+    CHECK_THROWS_WITH(decode_gray(as_bytes(zero), "m.pgm"), Catch::Contains("m.pgm has a PNM maximum value of 0, expected 1 to 65535"));
+    const std::string big = std::string("P5\n1 1\n65536\n") + std::string(2, '\0');
+    CHECK_THROWS_WITH(decode_gray(as_bytes(big), "m.pgm"), Catch::Contains("maximum value of 65536"));
 }
 
 TEST_CASE("image_file: a PNM with missing pixel data is an error, not uninitialised pixels") {

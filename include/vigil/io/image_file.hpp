@@ -1,4 +1,5 @@
-// vigil/io/image_file.hpp — OPT-IN image files: read PNG, JPEG, BMP, PGM/PPM (stb_image), write PNG
+// vigil/io/image_file.hpp — OPT-IN image files: read PNG, JPEG, BMP (stb_image) and PGM/PPM (our own
+// reader, as cv::imread reads them), write PNG
 // (stb_image_write). This is the only library header that includes a third-party header.
 //
 // It compiles stb's decoders into the including translation unit as static functions
@@ -20,6 +21,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "vigil/core/error.hpp"
@@ -71,13 +73,14 @@ inline std::string read_image_bytes(const std::filesystem::path& path, const cha
     return bytes;
 }
 
-struct stb_pixels {
+/// Decoded 8-bit pixels, interleaved: from stb (freed by stb) or from the PNM reader (std::free).
+struct decoded_pixels {
     std::unique_ptr<unsigned char, void (*)(void*)> data{nullptr, stbi_image_free};
     int width = 0, height = 0;
-    int channels = 0;  // of `data`: the channels asked for, or the file's own (16-bit PNM)
+    int channels = 0;  // of `data`: what stb was asked for, or the PNM's own (1 or 3)
 };
 
-inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
+inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
                          long long max_pixels);
 
 }  // namespace detail
@@ -88,31 +91,17 @@ inline constexpr long long image_file_max_pixels = 1LL << 27;
 
 namespace detail {
 
-/// What check_pnm_header read of a P5/P6 header.
-struct pnm_header {
-    bool present = false;
-    long long width = 0, height = 0, maxval = 0;
-    int channels = 0;
-    std::size_t data = 0;  // offset of the first sample
-};
-
-/// Guards in front of stb_image's PNM reader (Debian's 2022 copy), all found by fuzzing:
-/// - it accumulates header numbers in an int without an overflow check (undefined behaviour):
-///   numbers above 2^24 are rejected;
-/// - it does not check that the pixel data is all there and returns the rest of its buffer
-///   uninitialised: a file shorter than width x height x channels x (1 or 2) bytes is rejected;
-/// - with maxval > 255 (16-bit samples) it reads the big-endian samples in host order (garbage
-///   on x86) and overruns its buffer when it converts channels: decode reads such files itself
-///   (decode_pnm16).
-/// Also the pixel limit of decode, before anything else. The header is read with stb's rules: whitespace and '#' comments before each number, the data
-/// starting one character after the maximum value.
-inline pnm_header check_pnm_header(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
-    pnm_header h;
-    if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '6')) return h;
-    h.present = true;
-    std::size_t i = 2;
-    long long* fields[3] = {&h.width, &h.height, &h.maxval};
-    for (long long* field : fields) {
+/// A binary PGM (P5) or PPM (P6), read by vigil rather than stb_image: Debian's 2022 stb, fuzzed,
+/// overflowed an int on long header numbers, returned uninitialised pixels for missing data,
+/// passed a null pointer to memcpy for width 0, and read 16-bit samples byte-swapped and past its
+/// buffer. The header follows the format (and stb): whitespace and '#' comments before each of
+/// width, height and maximum value, the samples one character after the maximum value. Samples
+/// become 8-bit pixels as cv::imread makes them: a byte as it is when maxval <= 255 (no
+/// rescaling), else the high byte of the big-endian 16-bit sample.
+inline decoded_pixels decode_pnm(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
+    std::size_t i = 2;  // after "P5" / "P6"
+    long long field[3] = {};  // width, height, maximum value
+    for (long long& value : field) {
         for (;;) {  // whitespace and '#' comments before each number
             while (i < bytes.size() && (bytes[i] == ' ' || (bytes[i] >= '\t' && bytes[i] <= '\r'))) ++i;
             if (i < bytes.size() && bytes[i] == '#') {
@@ -121,45 +110,34 @@ inline pnm_header check_pnm_header(std::span<const unsigned char> bytes, const s
             }
             break;
         }
-        long long value = 0;
         while (i < bytes.size() && bytes[i] >= '0' && bytes[i] <= '9') {
             value = value * 10 + (bytes[i++] - '0');
             if (value > (1LL << 24))
                 fail("decode_image: " + name + " has a PNM header number above 2^24 (width, height or maximum value)");
         }
-        *field = value;
     }
-    if (h.width * h.height > max_pixels)
-        fail("decode_image: " + name + " declares " + std::to_string(h.width) + "x" + std::to_string(h.height) +
+    const auto [width, height, maxval] = field;
+    if (width * height > max_pixels)
+        fail("decode_image: " + name + " declares " + std::to_string(width) + "x" + std::to_string(height) +
              " pixels, more than the limit of " + std::to_string(max_pixels));
-    if (h.maxval <= 0 || h.maxval > 65535) return h;  // stb rejects these itself
-    h.channels = bytes[1] == '6' ? 3 : 1;
-    h.data = i + 1;
-    const long long sample = h.maxval > 255 ? 2 : 1;
-    const long long needed = h.width * h.height * h.channels * sample;  // < 2^24 * 2^24 * 6: no overflow
-    const long long have = static_cast<long long>(bytes.size()) - static_cast<long long>(i) - 1;
-    if (have < needed)
+    if (width <= 0 || height <= 0)
+        fail("decode_image: " + name + " declares an empty " + std::to_string(width) + "x" + std::to_string(height) + " image");
+    if (maxval <= 0 || maxval > 65535)
+        fail("decode_image: " + name + " has a PNM maximum value of " + std::to_string(maxval) + ", expected 1 to 65535");
+    decoded_pixels out;
+    out.width = static_cast<int>(width);
+    out.height = static_cast<int>(height);
+    out.channels = bytes[1] == '6' ? 3 : 1;
+    const std::size_t sample = maxval > 255 ? 2 : 1;
+    const auto count = static_cast<std::size_t>(width * height * out.channels);  // < 2^27 * 3
+    const std::size_t data = i + 1;
+    const long long have = static_cast<long long>(bytes.size()) - static_cast<long long>(data);
+    if (have < static_cast<long long>(count * sample))
         fail("decode_image: " + name + " is a truncated PNM: " + std::to_string(std::max(have, 0LL)) +
-             " bytes of pixel data, " + std::to_string(needed) + " expected");
-    return h;
-}
-
-/// A 16-bit P5/P6 (maxval 256..65535, checked complete by check_pnm_header): big-endian samples
-/// scaled to 8 bits, round(s * 255 / maxval).
-inline stb_pixels decode_pnm16(std::span<const unsigned char> bytes, const pnm_header& h, const std::string& name) {
-    if (h.width <= 0 || h.height <= 0)
-        fail("decode_image: " + name + " declares an empty " + std::to_string(h.width) + "x" + std::to_string(h.height) + " image");
-    const auto count = static_cast<std::size_t>(h.width * h.height * h.channels);
-    stb_pixels out;
+             " bytes of pixel data, " + std::to_string(count * sample) + " expected");
     out.data = {static_cast<unsigned char*>(std::malloc(count)), std::free};
     if (!out.data) fail("decode_image: " + name + ": out of memory");
-    for (std::size_t k = 0; k < count; ++k) {
-        const long long v = bytes[h.data + 2 * k] << 8 | bytes[h.data + 2 * k + 1];
-        out.data.get()[k] = static_cast<unsigned char>((std::min(v, h.maxval) * 255 + h.maxval / 2) / h.maxval);
-    }
-    out.width = static_cast<int>(h.width);
-    out.height = static_cast<int>(h.height);
-    out.channels = h.channels;
+    for (std::size_t k = 0; k < count; ++k) out.data.get()[k] = bytes[data + sample * k];  // the high byte
     return out;
 }
 
@@ -223,19 +201,18 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
     }
 }
 
-inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
+inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
                          long long max_pixels) {
     if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) fail("decode_image: " + name + " is larger than 2 GiB");
-    const pnm_header pnm = check_pnm_header(bytes, name, max_pixels);
+    if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '6')) return decode_pnm(bytes, name, max_pixels);
     check_jpeg_huffman_tables(bytes, name);
-    if (pnm.present && pnm.maxval > 255 && pnm.maxval <= 65535) return decode_pnm16(bytes, pnm, name);
     int declared_width = 0, declared_height = 0, declared_channels = 0;
     if (stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &declared_width, &declared_height,
                               &declared_channels) &&
         static_cast<long long>(declared_width) * declared_height > max_pixels)
         fail("decode_image: " + name + " declares " + std::to_string(declared_width) + "x" +
              std::to_string(declared_height) + " pixels, more than the limit of " + std::to_string(max_pixels));
-    stb_pixels out;
+    decoded_pixels out;
     int file_channels = 0;
     out.data.reset(stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &out.width, &out.height,
                                          &file_channels, channels));
@@ -243,8 +220,8 @@ inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, con
     if (!out.data)
         fail("decode_image: " + name + " is not a decodable PNG/JPEG/BMP/PNM/TGA image (" +
              std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown reason") + ")");
-    // stb accepts a PNM header of width or height 0 (found by fuzzing) and returns a pixel
-    // buffer for it; an image with no pixels is no image.
+    // stb's PNM reader returned pixels for width 0 (found by fuzzing; PNMs no longer reach stb):
+    // no reader may hand to_image an image without pixels.
     if (out.width <= 0 || out.height <= 0)
         fail("decode_image: " + name + " declares an empty " + std::to_string(out.width) + "x" +
              std::to_string(out.height) + " image");
@@ -252,7 +229,7 @@ inline stb_pixels decode(std::span<const unsigned char> bytes, int channels, con
 }
 
 template <class Pixel>
-image<Pixel> to_image(const stb_pixels& px) {
+image<Pixel> to_image(const decoded_pixels& px) {
     image<Pixel> img(px.width, px.height);
     const image_view<Pixel> out = img.view();
     const auto width = static_cast<std::size_t>(px.width);
@@ -262,12 +239,12 @@ image<Pixel> to_image(const stb_pixels& px) {
         Pixel* row = out.row_ptr(y);
         if (px.channels == want) {
             std::memcpy(static_cast<void*>(row), src, width * sizeof(Pixel));
-        } else if (px.channels == 1 && want == 3) {  // grey to RGB: replicated, as stb converts
-            for (std::size_t x = 0; x < width; ++x) std::memset(static_cast<void*>(row + x), src[x], 3);
-        } else if (px.channels == 3 && want == 1) {  // RGB to grey with stb's weights (stbi__compute_y)
+        } else if constexpr (std::is_same_v<Pixel, rgb8>) {  // grey to RGB: replicated, as stb converts
+            for (std::size_t x = 0; x < width; ++x) row[x] = rgb8{src[x], src[x], src[x]};
+        } else if (px.channels == 3) {  // RGB to grey with stb's weights (stbi__compute_y)
             for (std::size_t x = 0; x < width; ++x) {
                 const unsigned char* p = src + 3 * x;
-                std::memset(static_cast<void*>(row + x), (p[0] * 77 + p[1] * 150 + p[2] * 29) >> 8, 1);
+                row[x] = static_cast<gray8>((p[0] * 77 + p[1] * 150 + p[2] * 29) >> 8);
             }
         } else {
             fail("decode_image: cannot convert " + std::to_string(px.channels) + " channels to " + std::to_string(want));
