@@ -154,6 +154,10 @@ public:
         return v;
     }
     std::int32_t i32(const char* what) { return static_cast<std::int32_t>(u32(what)); }
+    void skip(std::size_t n, const char* what) {
+        need(n, what);
+        at_ += n;
+    }
     int index(const char* what) {
         const std::uint32_t v = u32(what);
         if (v > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) bad(std::string(what) + " " + std::to_string(v) + " is out of range");
@@ -233,16 +237,13 @@ private:
 /// cascade that fails validate().
 [[nodiscard]] inline cascade decode_cascade(std::span<const std::uint8_t> bytes, const std::string& source = "cascade") {
     using namespace detail::vgc;
-    reader r(bytes, source);
-    if (!is_cascade_binary(bytes)) r.bad("not a vigil cascade (the file does not start with the .vgc magic bytes)");
-    if (bytes.size() < header_bytes + 4) r.bad("file of " + std::to_string(bytes.size()) + " bytes is shorter than the header");
-    const std::uint32_t stored_crc = static_cast<std::uint32_t>(bytes[bytes.size() - 4]) |
-                                     static_cast<std::uint32_t>(bytes[bytes.size() - 3]) << 8 |
-                                     static_cast<std::uint32_t>(bytes[bytes.size() - 2]) << 16 |
-                                     static_cast<std::uint32_t>(bytes[bytes.size() - 1]) << 24;
-    if (crc32(bytes.first(bytes.size() - 4)) != stored_crc) r.bad("checksum mismatch: the file is damaged");
-    reader in(bytes.first(bytes.size() - 4), source);  // the body, without the checksum
-    for (std::size_t i = 0; i < cascade_binary_magic.size(); ++i) (void)in.u8("magic");
+    reader in(bytes, source);
+    if (!is_cascade_binary(bytes)) in.bad("not a vigil cascade (the file does not start with the .vgc magic bytes)");
+    if (bytes.size() < header_bytes + 4) in.bad("file of " + std::to_string(bytes.size()) + " bytes is shorter than the header");
+    const auto body = bytes.first(bytes.size() - 4);
+    if (crc32(body) != reader(bytes.last(4), source).u32("checksum")) in.bad("checksum mismatch: the file is damaged");
+    in = reader(body, source);  // from here on the checksum is not part of the tables
+    in.skip(cascade_binary_magic.size(), "magic");
     if (const auto v = in.u32("version"); v != cascade_binary_version)
         in.bad("version " + std::to_string(v) + ", this build reads version " + std::to_string(cascade_binary_version));
     cascade c;
@@ -280,9 +281,10 @@ private:
     if (tree_sum != trees) in.bad("the stages hold " + std::to_string(tree_sum) + " trees, the header declares " + std::to_string(trees));
     c.trees.resize(trees);
     std::size_t node_sum = 0;
-    for (auto& t : c.trees) {
+    for (std::size_t k = 0; k < trees; ++k) {
+        weak_tree& t = c.trees[k];
         t.first_node = static_cast<int>(node_sum);
-        t.first_leaf = static_cast<int>(node_sum + static_cast<std::size_t>(&t - c.trees.data()));
+        t.first_leaf = static_cast<int>(node_sum + k);  // n + 1 leaves per tree of n nodes
         t.node_count = in.index("tree node count");
         node_sum += static_cast<std::size_t>(t.node_count);
         if (node_sum > nodes) in.bad("the trees hold more than the " + std::to_string(nodes) + " nodes declared");
