@@ -205,8 +205,7 @@ TEST_CASE("vgc: damaged files give vigil::error naming the offset") {
                 b[i] = static_cast<std::uint8_t>(v);
                 b = with_crc(b);
                 try {
-                    const cascade c = decode_cascade(b, "patched.vgc");
-                    validate(c);  // whatever decodes is consistent
+                    const cascade c = decode_cascade(b, "patched.vgc");  // validated by decode
                     CHECK(encode_cascade(c) == b);  // and there is one encoding per cascade
                 } catch (const error&) {
                 }

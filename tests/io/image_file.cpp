@@ -60,11 +60,11 @@ TEST_CASE("image_file: missing, empty and corrupt files name the file") {
 TEST_CASE("image_file: a header that declares too many pixels is rejected before decoding") {
     // A PGM header claiming 100000 x 100000 pixels followed by one byte: 10^10 > 2^27.
     const std::string huge = "P5\n100000 100000\n255\n";
-    const auto bytes = as_bytes(huge);
+    const auto bytes = bytes_of(huge);
     CHECK_THROWS_WITH(decode_rgb(bytes, "huge.pgm"), Catch::Contains("declares 100000x100000 pixels, more than the limit"));
     // A caller's own, smaller limit: a valid 3x2 image against a limit of 5 pixels.
     const std::string small = std::string("P5\n3 2\n255\n") + std::string(6, '\x10');
-    const auto small_bytes = as_bytes(small);
+    const auto small_bytes = bytes_of(small);
     CHECK_THROWS_WITH(decode_rgb(small_bytes, "small.pgm", 5), Catch::Contains("more than the limit of 5"));
     const auto ok = decode_rgb(small_bytes, "small.pgm", 6);
     CHECK(ok.width() == 3);
@@ -74,11 +74,11 @@ TEST_CASE("image_file: a header that declares too many pixels is rejected before
 TEST_CASE("image_file: PNM header numbers that overflow an int are rejected (fuzzer finding)") {
     // stb_image would compute 2511111111 * 10 in an int: undefined behaviour.
     const std::string text = "P6\n1 2\n25111111111111111111\n";
-    const auto bytes = as_bytes(text);
+    const auto bytes = bytes_of(text);
     CHECK_THROWS_WITH(decode_rgb(bytes, "overflow.ppm"), Catch::Contains("PNM header number above 2^24"));
     // A comment before a number is skipped as the format allows: "# c" then 3, 2, 255.
     const std::string ok = std::string("P5\n# c\n3 2\n255\n") + std::string(6, '\x01');
-    const auto ok_bytes = as_bytes(ok);
+    const auto ok_bytes = bytes_of(ok);
     CHECK(decode_rgb(ok_bytes, "ok.pgm").width() == 3);
 }
 
@@ -86,7 +86,7 @@ TEST_CASE("image_file: a PNM of width or height 0 is an error, not an empty copy
     // stb_image decodes "P6 0 2 255" to a pixel buffer of 0x2; copying rows of it into an image
     // without pixels passed a null pointer to memcpy.
     for (const std::string& text : {std::string("P6\n0 2\n255\n") + std::string(6, '\x01'), std::string("P5\n3 0\n255\n")}) {
-        const auto bytes = as_bytes(text);
+        const auto bytes = bytes_of(text);
         CHECK_THROWS_WITH(decode_rgb(bytes, "empty.ppm"), Catch::Contains("empty.ppm declares an empty"));
         CHECK_THROWS_WITH(decode_gray(bytes, "empty.ppm"), Catch::Contains("empty.ppm declares an empty"));
     }
@@ -98,17 +98,17 @@ TEST_CASE("image_file: a JPEG Huffman table of more than 256 codes is rejected (
     std::string jpeg = "\xFF\xD8\xFF\xC4";
     jpeg += std::string("\x00\x15\x00", 3);
     jpeg += std::string("\xFF\x02", 2) + std::string(14, '\0');
-    const auto bytes = as_bytes(jpeg);
+    const auto bytes = bytes_of(jpeg);
     CHECK_THROWS_WITH(decode_rgb(bytes, "dht.jpg"), Catch::Contains("dht.jpg has a JPEG Huffman table of 257 codes at byte 6"));
     // stb also takes FF FF D8 as the start of a JPEG (fill bytes before SOI): so does the check.
     std::string filled = jpeg;
     filled.insert(0, 1, '\xFF');
-    const auto filled_bytes = as_bytes(filled);
+    const auto filled_bytes = bytes_of(filled);
     CHECK_THROWS_WITH(decode_rgb(filled_bytes, "dht.jpg"), Catch::Contains("Huffman table of 257 codes at byte 7"));
     // 256 codes is the most a table can have: not rejected by this check (stb then fails on the
     // truncated file with its own message).
     jpeg[8] = '\x01';  // counts 255 + 1
-    const auto ok = as_bytes(jpeg);
+    const auto ok = bytes_of(jpeg);
     CHECK_THROWS_WITH(decode_rgb(ok, "dht.jpg"), !Catch::Contains("Huffman table"));
 }
 
@@ -141,15 +141,15 @@ TEST_CASE("image_file: 16-bit PNM samples are read big-endian, 8 bits as cv::imr
     // against it in the next test): 0x1234 -> 0x12 = 18, 0x5678 -> 86, 0x9ABC -> 154;
     // grey (77 R + 150 G + 29 B) >> 8 = (1386 + 12900 + 4466) >> 8 = 73.
     const std::string p6 = std::string("P6\n1 1\n65535\n") + std::string("\x12\x34\x56\x78\x9A\xBC", 6);
-    CHECK(decode_rgb(as_bytes(p6))(0, 0) == rgb8{18, 86, 154});
-    CHECK(decode_gray(as_bytes(p6))(0, 0) == 73);
+    CHECK(decode_rgb(bytes_of(p6))(0, 0) == rgb8{18, 86, 154});
+    CHECK(decode_gray(bytes_of(p6))(0, 0) == 73);
     // maxval 1000: 1000 = 0x03E8 -> 3, 500 = 0x01F4 -> 1, 2000 = 0x07D0 (above maxval) -> 7.
     const std::string p5 = std::string("P5\n3 1\n1000\n") + std::string("\x03\xE8\x01\xF4\x07\xD0", 6);
-    const auto g = decode_gray(as_bytes(p5));
+    const auto g = decode_gray(bytes_of(p5));
     CHECK(g(0, 0) == 3);
     CHECK(g(1, 0) == 1);
     CHECK(g(2, 0) == 7);
-    CHECK(decode_rgb(as_bytes(p5))(1, 0) == rgb8{1, 1, 1});
+    CHECK(decode_rgb(bytes_of(p5))(1, 0) == rgb8{1, 1, 1});
 }
 
 #if VIGIL_HAVE_OPENCV
@@ -210,17 +210,17 @@ TEST_CASE("image_file: PGM and PPM pixels equal cv::imread's, 8 and 16 bits, any
 
 TEST_CASE("image_file: a PNM maximum value of 0 or above 65535 is an error") {
     const std::string zero = std::string("P5\n1 1\n0\n") + std::string(1, '\0');
-    CHECK_THROWS_WITH(decode_gray(as_bytes(zero), "m.pgm"), Catch::Contains("m.pgm has a PNM maximum value of 0, expected 1 to 65535"));
+    CHECK_THROWS_WITH(decode_gray(bytes_of(zero), "m.pgm"), Catch::Contains("m.pgm has a PNM maximum value of 0, expected 1 to 65535"));
     const std::string big = std::string("P5\n1 1\n65536\n") + std::string(2, '\0');
-    CHECK_THROWS_WITH(decode_gray(as_bytes(big), "m.pgm"), Catch::Contains("maximum value of 65536"));
+    CHECK_THROWS_WITH(decode_gray(bytes_of(big), "m.pgm"), Catch::Contains("maximum value of 65536"));
 }
 
 TEST_CASE("image_file: a PNM with missing pixel data is an error, not uninitialised pixels") {
     // 2x2 grey needs 4 bytes after the header; stb would return uninitialised memory for the 4th.
     const std::string text = std::string("P5\n2 2\n255\n") + std::string(3, '\x07');
-    const auto bytes = as_bytes(text);
+    const auto bytes = bytes_of(text);
     CHECK_THROWS_WITH(decode_gray(bytes, "short.pgm"), Catch::Contains("short.pgm is a truncated PNM: 3 bytes of pixel data, 4 expected"));
     const std::string p16 = std::string("P6\n1 1\n65535\n") + std::string(5, '\x07');
-    const auto b16 = as_bytes(p16);
+    const auto b16 = bytes_of(p16);
     CHECK_THROWS_WITH(decode_rgb(b16, "short.ppm"), Catch::Contains("5 bytes of pixel data, 6 expected"));
 }

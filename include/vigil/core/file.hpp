@@ -17,7 +17,7 @@
 namespace vigil::inline v0 {
 
 /// The whole content of `path` (bytes, in a std::string: text parsers take it as it is, binary
-/// readers through as_bytes). Throws vigil::error "who: cannot open 'path': no such file" (or
+/// readers through bytes_of). Throws vigil::error "who: cannot open 'path': no such file" (or
 /// "not a regular file"), "who: cannot open 'path'" or "who: cannot read 'path'".
 [[nodiscard]] inline std::string read_file(const std::filesystem::path& path, std::string_view who) {
     const auto failed = [&](std::string_view what, std::string_view why = {}) {
@@ -44,7 +44,7 @@ namespace vigil::inline v0 {
 }
 
 /// The bytes of a string (e.g. read_file's result) as unsigned bytes, for the binary readers.
-[[nodiscard]] inline std::span<const std::uint8_t> as_bytes(std::string_view s) noexcept {
+[[nodiscard]] inline std::span<const std::uint8_t> bytes_of(std::string_view s) noexcept {
     return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
 }
 

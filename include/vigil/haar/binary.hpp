@@ -350,7 +350,7 @@ inline void save_cascade(const cascade& c, const std::string& path) {
 /// Reads a .vgc file (no XML parser involved). vigil/haar/load.hpp's load_cascade reads both
 /// formats. Throws vigil::error.
 [[nodiscard]] inline cascade load_cascade_binary(const std::string& path) {
-    return decode_cascade(as_bytes(read_file(path, "load_cascade_binary")), path);
+    return decode_cascade(bytes_of(read_file(path, "load_cascade_binary")), path);
 }
 
 }  // namespace vigil::inline v0

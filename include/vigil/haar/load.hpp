@@ -246,7 +246,7 @@ inline cascade parse_cascade(std::string_view text, const std::string& source = 
 /// cannot be read or is malformed.
 inline cascade load_cascade(const std::string& path) {
     const std::string bytes = read_file(path, "load_cascade");
-    if (is_cascade_binary(as_bytes(bytes))) return decode_cascade(as_bytes(bytes), path);
+    if (is_cascade_binary(bytes_of(bytes))) return decode_cascade(bytes_of(bytes), path);
     return parse_cascade(bytes, path);
 }
 

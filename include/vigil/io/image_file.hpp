@@ -272,14 +272,14 @@ image<Pixel> to_image(const decoded_pixels& px) {
 /// Reads an image file as 8-bit RGB (grey files are replicated to three channels).
 /// Throws vigil::error naming the file when it is missing, empty or not decodable.
 [[nodiscard]] inline image<rgb8> read_rgb(const std::filesystem::path& path) {
-    return decode_rgb(as_bytes(detail::read_image_bytes(path, "read_rgb")), in_quotes(path.string()));
+    return decode_rgb(bytes_of(detail::read_image_bytes(path, "read_rgb")), in_quotes(path.string()));
 }
 
 /// Reads an image file as 8-bit grey with stb's own conversion for colour files,
 /// (77 R + 150 G + 29 B) >> 8 — NOT OpenCV's: for cv::imread(IMREAD_GRAYSCALE)-compatible grey, read
 /// RGB and convert with vigil::rgb_to_gray (vigil/core/color.hpp).
 [[nodiscard]] inline image<gray8> read_gray(const std::filesystem::path& path) {
-    return decode_gray(as_bytes(detail::read_image_bytes(path, "read_gray")), in_quotes(path.string()));
+    return decode_gray(bytes_of(detail::read_image_bytes(path, "read_gray")), in_quotes(path.string()));
 }
 
 namespace detail {
