@@ -268,7 +268,7 @@ inline void resize_linear_exact_portable(image_view<const gray8> src, image_view
     exact_rows(ay, sh, dh, {{buffer.data(), buffer.data() + dw}}, horizontal, blend, copy_row);
 }
 
-#if VIGIL_RESIZE_SSE2
+#if VIGIL_X86_SSE2
 
 /// The row kernels of one instruction set (see detail/resize_simd.hpp for what each computes).
 struct resize_kernels {
@@ -385,13 +385,13 @@ inline const void* pick_resize_kernels(resize_kernel kernel) {
     return nullptr;
 }
 
-#endif  // VIGIL_RESIZE_SSE2
+#endif  // VIGIL_X86_SSE2
 
 /// resize_linear with a chosen kernel set (tests run each; `automatic` is what resize_linear uses).
 inline void resize_linear(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel) {
     const auto* k = pick_resize_kernels(kernel);
     if (!prepare_resize(src, dst, "resize_linear")) return;
-#if VIGIL_RESIZE_SSE2
+#if VIGIL_X86_SSE2
     if (k && src.width() >= 2) return resize_linear_vector(src, dst, *k);
 #endif
     (void)k;
@@ -402,7 +402,7 @@ inline void resize_linear(image_view<const gray8> src, image_view<gray8> dst, re
 inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel) {
     const auto* k = pick_resize_kernels(kernel);
     if (!prepare_resize(src, dst, "resize_linear_exact")) return;
-#if VIGIL_RESIZE_SSE2
+#if VIGIL_X86_SSE2
     if (k && src.width() >= 2) return resize_linear_exact_vector(src, dst, *k);
 #endif
     (void)k;

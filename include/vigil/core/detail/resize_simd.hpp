@@ -19,13 +19,6 @@
 #include "vigil/core/detail/simd.hpp"
 #include "vigil/core/pixel.hpp"
 
-#if !defined(VIGIL_NO_SIMD) && defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
-#define VIGIL_RESIZE_SSE2 1
-#include <emmintrin.h>
-#else
-#define VIGIL_RESIZE_SSE2 0
-#endif
-
 namespace vigil::inline v0::detail {
 
 /// The kernels resize.hpp can run; `automatic` picks AVX2 where the CPU has it, else SSE2, else
@@ -64,7 +57,7 @@ struct resize_columns {
     }
 };
 
-#if VIGIL_RESIZE_SSE2
+#if VIGIL_X86_SSE2
 
 /// The two bytes s[o], s[o + 1] as one 16-bit lane (s[o] low), loaded without aliasing issues.
 inline int load_pair(const gray8* s, int o) {
@@ -302,6 +295,6 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 #undef VIGIL_RESIZE_AVX2
 #endif  // VIGIL_X86_AVX2
 
-#endif  // VIGIL_RESIZE_SSE2
+#endif  // VIGIL_X86_SSE2
 
 }  // namespace vigil::inline v0::detail

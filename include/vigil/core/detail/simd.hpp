@@ -16,6 +16,14 @@
 #define VIGIL_X86_AVX2 0
 #endif
 
+// SSE2 belongs to x86-64 itself (and to 32-bit x86 built with -msse2): kernels that need no more
+// run without a CPU check.
+#if VIGIL_X86_AVX2 && defined(__SSE2__)
+#define VIGIL_X86_SSE2 1
+#else
+#define VIGIL_X86_SSE2 0
+#endif
+
 namespace vigil::inline v0::detail {
 
 /// Which implementation a kernel uses. `automatic` picks the fastest the CPU runs; the others
