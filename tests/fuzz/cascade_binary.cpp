@@ -2,6 +2,7 @@
 // almost every mutated input at the door, so the input is decoded twice: as it is, and with its
 // last four bytes replaced by the right CRC-32, which lets the fuzzer reach the tables. A cascade
 // that decodes must also re-encode to the same bytes and be safe to run over a small image.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 #include <vigil/haar/binary.hpp>
@@ -27,6 +28,6 @@ VIGIL_FUZZ_TARGET({
         std::vector<std::uint8_t> patched(raw.begin(), raw.end());
         const std::uint32_t crc = vigil::crc32(raw.first(size - 4));
         for (int k = 0; k < 4; ++k) patched[size - 4 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(crc >> (8 * k));
-        decode_and_run(patched);
+        if (!std::equal(patched.begin(), patched.end(), raw.begin())) decode_and_run(patched);  // not twice
     }
 })
