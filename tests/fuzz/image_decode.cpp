@@ -1,12 +1,15 @@
-// Fuzz target: image decoding (stb_image behind vigil/io/image_file.hpp), with the size guard.
+// Fuzz target: image decoding behind vigil/io/image_file.hpp - vigil's own PGM/PPM reader, stb_image
+// for the other formats behind our JPEG guard - with the size guard, to RGB and to grey.
 #include <span>
 #include <vigil/io/image_file.hpp>
 
 #include "fuzz_target.hpp"
 
-// Four megapixels at most: larger declared sizes are valid images that only cost time (the
-// size guard itself is what the limit exercises).
-constexpr long long fuzz_max_pixels = 1LL << 22;
+// 2^18 pixels (512x512) at most. Every decoder path is reachable in small images, while larger
+// declared sizes only cost time: at four megapixels the fuzzer drifted to 3 KB JPEGs declaring
+// 1920x1080, 7 s each under the sanitizers, and managed 11-19 executions a second. The size guard
+// itself is what the limit exercises.
+constexpr long long fuzz_max_pixels = 1LL << 18;
 
 VIGIL_FUZZ_TARGET({
     const std::span<const unsigned char> bytes(data, size);

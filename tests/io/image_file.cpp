@@ -224,3 +224,40 @@ TEST_CASE("image_file: a PNM with missing pixel data is an error, not uninitiali
     const auto b16 = bytes_of(p16);
     CHECK_THROWS_WITH(decode_rgb(b16, "short.ppm"), Catch::Contains("5 bytes of pixel data, 6 expected"));
 }
+
+TEST_CASE("image_file: empty IDAT chunks before the image data change no pixel (fuzzer finding)") {
+    // The PNG format allows IDAT chunks of length 0; before the first IDAT with data, stb_image
+    // would memcpy to a null pointer. Truth: the pixels written, and libpng (cv::imdecode) below.
+    image<rgb8> img(7, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 7; ++x) img(x, y) = rgb8{std::uint8_t(x * 30), std::uint8_t(200 - y * 40), std::uint8_t(x * y)};
+    const auto path = std::filesystem::temp_directory_path() / "vigil_empty_idat.png";
+    write_png(path, img.cview());
+    const std::string png = read_file(path, "test");
+    std::filesystem::remove(path);
+    const std::size_t first_idat = png.find("IDAT") - 4;  // the chunk starts with its length
+    // Two empty IDATs: length 0, type, and the CRC-32 of "IDAT" (0x35AF061E, Python's zlib.crc32).
+    const std::string empty_idat("\x00\x00\x00\x00IDAT\x35\xAF\x06\x1E", 12);
+    std::string padded = png;
+    padded.insert(first_idat, empty_idat + empty_idat);
+    const auto decoded = decode_rgb(bytes_of(padded), "padded.png");
+    REQUIRE(decoded.width() == 7);
+    REQUIRE(decoded.height() == 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 7; ++x) REQUIRE(decoded(x, y) == img(x, y));
+    CHECK(decode_gray(bytes_of(padded), "padded.png")(3, 2) == decode_gray(bytes_of(png), "plain.png")(3, 2));
+#if VIGIL_HAVE_OPENCV
+    const std::vector<unsigned char> raw(padded.begin(), padded.end());
+    const cv::Mat theirs = cv::imdecode(raw, cv::IMREAD_COLOR);  // BGR
+    REQUIRE(theirs.cols == 7);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 7; ++x) {
+            const auto bgr = theirs.at<cv::Vec3b>(y, x);
+            REQUIRE(rgb8{bgr[2], bgr[1], bgr[0]} == decoded(x, y));
+        }
+#endif
+    // An empty IDAT before IHDR is not skipped over: the file stays corrupt, as for stb and libpng.
+    std::string misplaced = png;
+    misplaced.insert(8, empty_idat);
+    CHECK_THROWS_WITH(decode_rgb(bytes_of(misplaced), "misplaced.png"), Catch::Contains("misplaced.png is not a decodable"));
+}

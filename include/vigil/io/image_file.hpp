@@ -201,10 +201,41 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
     }
 }
 
+/// stb_image (Debian's 2022 copy) allocates its PNG data buffer at the first IDAT chunk with data:
+/// an empty IDAT before it, which the PNG format allows, makes stb memcpy to a null pointer
+/// (undefined behaviour; found by fuzzing). An empty IDAT holds none of the compressed stream, so
+/// leaving it out changes no pixel. Returns the file without the empty IDATs that come before the
+/// first IDAT with data, or an empty vector when there are none (or it is not a PNG). The chunks
+/// are walked as stb reads them: length, type, data, CRC; no chunk lies past the end of the file.
+inline std::vector<unsigned char> png_without_leading_empty_idat(std::span<const unsigned char> b) {
+    if (b.size() < 8 || std::memcmp(b.data(), "\x89PNG\r\n\x1A\n", 8) != 0) return {};
+    std::vector<std::size_t> empty_idat;  // offsets of the 12-byte chunks to leave out
+    for (std::size_t p = 8; b.size() - p >= 12;) {
+        const unsigned char* chunk = b.data() + p;
+        const std::size_t length = std::size_t(chunk[0]) << 24 | std::size_t(chunk[1]) << 16 | std::size_t(chunk[2]) << 8 | chunk[3];
+        const bool idat = std::memcmp(chunk + 4, "IDAT", 4) == 0;
+        if ((p == 8 && std::memcmp(chunk + 4, "IHDR", 4) != 0) || (idat && length > 0)) break;  // stb: IHDR first
+        if (idat) empty_idat.push_back(p);
+        if (std::memcmp(chunk + 4, "IEND", 4) == 0 || b.size() - p - 12 < length) break;
+        p += 12 + length;
+    }
+    if (empty_idat.empty()) return {};
+    std::vector<unsigned char> out;
+    out.reserve(b.size() - 12 * empty_idat.size());
+    const unsigned char* from = b.data();
+    for (const std::size_t p : empty_idat) {
+        out.insert(out.end(), from, b.data() + p);
+        from = b.data() + p + 12;
+    }
+    out.insert(out.end(), from, b.data() + b.size());
+    return out;
+}
+
 inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
                          long long max_pixels) {
     if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) fail("decode_image: " + name + " is larger than 2 GiB");
     if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '6')) return decode_pnm(bytes, name, max_pixels);
+    if (const auto png = png_without_leading_empty_idat(bytes); !png.empty()) return decode(png, channels, name, max_pixels);
     check_jpeg_huffman_tables(bytes, name);
     int declared_width = 0, declared_height = 0, declared_channels = 0;
     if (stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &declared_width, &declared_height,
