@@ -261,3 +261,23 @@ TEST_CASE("image_file: empty IDAT chunks before the image data change no pixel (
     misplaced.insert(8, empty_idat);
     CHECK_THROWS_WITH(decode_rgb(bytes_of(misplaced), "misplaced.png"), Catch::Contains("misplaced.png is not a decodable"));
 }
+
+TEST_CASE("image_file: a PNG chunk longer than the rest of the file is an error before stb allocates it (fuzzer finding)") {
+    // stb_image grew its buffer to a declared IDAT length before reading the data: a 3x2 PNG
+    // image with its IDAT length patched to 0x7FFFFFF0 made it ask for 2 GiB.
+    const auto path = std::filesystem::temp_directory_path() / "vigil_long_chunk.png";
+    write_png(path, image<gray8>(3, 2, gray8{9}).cview());
+    const std::string png = read_file(path, "test");
+    std::filesystem::remove(path);
+    const std::size_t idat = png.find("IDAT") - 4;
+    const std::size_t follow = png.size() - idat - 12;  // bytes after the chunk's 12 framing bytes
+    std::string patched = png;
+    patched.replace(idat, 4, std::string("\x7F\xFF\xFF\xF0", 4));
+    CHECK_THROWS_WITH(decode_rgb(bytes_of(patched), "long.png"),
+                      Catch::Contains("long.png is a truncated PNG: chunk 'IDAT' at byte " + std::to_string(idat) +
+                                      " declares 2147483632 bytes, " + std::to_string(follow) + " follow"));
+    // A file cut inside its IDAT is the same error; the whole file still decodes.
+    const std::string cut = png.substr(0, idat + 14);
+    CHECK_THROWS_WITH(decode_gray(bytes_of(cut), "cut.png"), Catch::Contains("cut.png is a truncated PNG: chunk 'IDAT'"));
+    CHECK(decode_gray(bytes_of(png), "whole.png")(2, 1) == 9);
+}

@@ -201,22 +201,34 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
     }
 }
 
-/// stb_image (Debian's 2022 copy) allocates its PNG data buffer at the first IDAT chunk with data:
-/// an empty IDAT before it, which the PNG format allows, makes stb memcpy to a null pointer
-/// (undefined behaviour; found by fuzzing). An empty IDAT holds none of the compressed stream, so
-/// leaving it out changes no pixel. Returns the file without the empty IDATs that come before the
-/// first IDAT with data, or an empty vector when there are none (or it is not a PNG). The chunks
-/// are walked as stb reads them: length, type, data, CRC; no chunk lies past the end of the file.
-inline std::vector<unsigned char> png_without_leading_empty_idat(std::span<const unsigned char> b) {
-    if (b.size() < 8 || std::memcmp(b.data(), "\x89PNG\r\n\x1A\n", 8) != 0) return {};
+/// Two guards for PNGs ahead of stb_image (Debian's 2022 copy), both found by fuzzing:
+/// - a chunk longer than the rest of the file is an error: stb grows its buffer to a declared
+///   IDAT length before reading the data, so a 16 KB file could make it allocate 2 GiB (the file is
+///   truncated, and stb would fail on it after the allocation);
+/// - empty IDAT chunks, which the format allows, before the first IDAT with data are left out:
+///   stb allocates its data buffer at the first IDAT with data and would memcpy an empty one to a
+///   null pointer. An empty IDAT holds none of the compressed stream, so no pixel changes.
+/// The chunks (length, type, data, CRC) are walked as stb reads them, from IHDR to IEND; a file that
+/// does not start with IHDR is left to stb, which rejects it. Returns the bytes for stb when empty
+/// IDATs were left out, else an empty vector.
+inline std::vector<unsigned char> checked_png(std::span<const unsigned char> b, const std::string& name) {
+    if (b.size() < 16 || std::memcmp(b.data(), "\x89PNG\r\n\x1A\n", 8) != 0 || std::memcmp(b.data() + 12, "IHDR", 4) != 0)
+        return {};
     std::vector<std::size_t> empty_idat;  // offsets of the 12-byte chunks to leave out
+    bool data_seen = false;
     for (std::size_t p = 8; b.size() - p >= 12;) {
         const unsigned char* chunk = b.data() + p;
         const std::size_t length = std::size_t(chunk[0]) << 24 | std::size_t(chunk[1]) << 16 | std::size_t(chunk[2]) << 8 | chunk[3];
-        const bool idat = std::memcmp(chunk + 4, "IDAT", 4) == 0;
-        if ((p == 8 && std::memcmp(chunk + 4, "IHDR", 4) != 0) || (idat && length > 0)) break;  // stb: IHDR first
-        if (idat) empty_idat.push_back(p);
-        if (std::memcmp(chunk + 4, "IEND", 4) == 0 || b.size() - p - 12 < length) break;
+        const std::string type(reinterpret_cast<const char*>(chunk) + 4, 4);
+        if (b.size() - p - 12 < length) {
+            std::string shown;  // the type as text, other bytes as '?'
+            for (const char c : type) shown += (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ? c : '?';
+            fail("decode_image: " + name + " is a truncated PNG: chunk '" + shown + "' at byte " + std::to_string(p) +
+                 " declares " + std::to_string(length) + " bytes, " + std::to_string(b.size() - p - 12) + " follow");
+        }
+        if (type == "IDAT" && length == 0 && !data_seen) empty_idat.push_back(p);
+        if (type == "IDAT" && length > 0) data_seen = true;
+        if (type == "IEND") break;
         p += 12 + length;
     }
     if (empty_idat.empty()) return {};
@@ -235,7 +247,7 @@ inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels,
                          long long max_pixels) {
     if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) fail("decode_image: " + name + " is larger than 2 GiB");
     if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '6')) return decode_pnm(bytes, name, max_pixels);
-    if (const auto png = png_without_leading_empty_idat(bytes); !png.empty()) return decode(png, channels, name, max_pixels);
+    if (const auto png = checked_png(bytes, name); !png.empty()) return decode(png, channels, name, max_pixels);
     check_jpeg_huffman_tables(bytes, name);
     int declared_width = 0, declared_height = 0, declared_channels = 0;
     if (stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &declared_width, &declared_height,
