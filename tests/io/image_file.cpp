@@ -281,3 +281,12 @@ TEST_CASE("image_file: a PNG chunk longer than the rest of the file is an error 
     CHECK_THROWS_WITH(decode_gray(bytes_of(cut), "cut.png"), Catch::Contains("cut.png is a truncated PNG: chunk 'IDAT'"));
     CHECK(decode_gray(bytes_of(png), "whole.png")(2, 1) == 9);
 }
+
+TEST_CASE("image_file: formats vigil does not document (TGA, GIF) are errors, not stb decodes") {
+    // A valid 1x1 uncompressed 24-bit TGA (18-byte header, then B, G, R) and a GIF signature:
+    // stb's decoders for them are compiled out, so a corrupt one cannot reach them.
+    const std::string tga = std::string("\x00\x00\x02\x00\x00\x00\x00\x00\x00\x00\x00\x00\x01\x00\x01\x00\x18\x00", 18) + "\x03\x02\x01";
+    CHECK_THROWS_WITH(decode_rgb(bytes_of(tga), "one.tga"), Catch::Contains("one.tga is not a decodable PNG/JPEG/BMP/PGM/PPM image"));
+    const std::string gif = "GIF89a\x01\x00\x01\x00";
+    CHECK_THROWS_WITH(decode_gray(bytes_of(gif), "one.gif"), Catch::Contains("one.gif is not a decodable"));
+}

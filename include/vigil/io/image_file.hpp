@@ -52,6 +52,11 @@
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_NO_STDIO  // we read files ourselves, to name them in errors
+// Only the formats vigil documents: every other stb decoder (GIF, PSD, TGA, HDR, PIC, and its PNM
+// reader, which vigil replaces) is code a corrupt file could reach for nothing.
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#define STBI_ONLY_BMP
 #define STB_IMAGE_WRITE_STATIC
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #endif
@@ -261,7 +266,7 @@ inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels,
                                          &file_channels, channels));
     out.channels = channels;
     if (!out.data)
-        fail("decode_image: " + name + " is not a decodable PNG/JPEG/BMP/PNM/TGA image (" +
+        fail("decode_image: " + name + " is not a decodable PNG/JPEG/BMP/PGM/PPM image (" +
              std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown reason") + ")");
     // stb's PNM reader returned pixels for width 0 (found by fuzzing; PNMs no longer reach stb):
     // no reader may hand to_image an image without pixels.
