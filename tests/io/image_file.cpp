@@ -270,7 +270,7 @@ TEST_CASE("image_file: a PNG chunk longer than the rest of the file is an error 
     const std::string png = read_file(path, "test");
     std::filesystem::remove(path);
     const std::size_t idat = png.find("IDAT") - 4;
-    const std::size_t follow = png.size() - idat - 12;  // bytes after the chunk's 12 framing bytes
+    const std::size_t follow = png.size() - idat - 8;  // bytes after the chunk's length and type
     std::string patched = png;
     patched.replace(idat, 4, std::string("\x7F\xFF\xFF\xF0", 4));
     CHECK_THROWS_WITH(decode_rgb(bytes_of(patched), "long.png"),
@@ -280,6 +280,10 @@ TEST_CASE("image_file: a PNG chunk longer than the rest of the file is an error 
     const std::string cut = png.substr(0, idat + 14);
     CHECK_THROWS_WITH(decode_gray(bytes_of(cut), "cut.png"), Catch::Contains("cut.png is a truncated PNG: chunk 'IDAT'"));
     CHECK(decode_gray(bytes_of(png), "whole.png")(2, 1) == 9);
+    // An empty IDAT cut inside its CRC (found by fuzzing: stb copied it to a null pointer too).
+    const std::string empty_cut = png.substr(0, idat) + std::string("\x00\x00\x00\x00IDAT\x60\x82", 10);
+    CHECK_THROWS_WITH(decode_gray(bytes_of(empty_cut), "empty_cut.png"),
+                      Catch::Contains("chunk 'IDAT' at byte " + std::to_string(idat) + " declares 0 bytes, 2 follow its header"));
 }
 
 TEST_CASE("image_file: formats vigil does not document (TGA, GIF) are errors, not stb decodes") {

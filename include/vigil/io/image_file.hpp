@@ -221,15 +221,17 @@ inline std::vector<unsigned char> checked_png(std::span<const unsigned char> b, 
         return {};
     std::vector<std::size_t> empty_idat;  // offsets of the 12-byte chunks to leave out
     bool data_seen = false;
-    for (std::size_t p = 8; b.size() - p >= 12;) {
+    for (std::size_t p = 8; b.size() - p >= 8;) {  // a chunk's length and type are there
         const unsigned char* chunk = b.data() + p;
         const std::size_t length = std::size_t(chunk[0]) << 24 | std::size_t(chunk[1]) << 16 | std::size_t(chunk[2]) << 8 | chunk[3];
         const std::string type(reinterpret_cast<const char*>(chunk) + 4, 4);
-        if (b.size() - p - 12 < length) {
+        const std::size_t follow = b.size() - p - 8;  // for the data and the 4-byte CRC
+        if (follow < 4 || follow - 4 < length) {  // (an empty IDAT cut inside its CRC reached stb too)
             std::string shown;  // the type as text, other bytes as '?'
             for (const char c : type) shown += (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ? c : '?';
             fail("decode_image: " + name + " is a truncated PNG: chunk '" + shown + "' at byte " + std::to_string(p) +
-                 " declares " + std::to_string(length) + " bytes, " + std::to_string(b.size() - p - 12) + " follow");
+                 " declares " + std::to_string(length) + " bytes, " + std::to_string(follow) +
+                 " follow its header (the data and a 4-byte CRC expected)");
         }
         if (type == "IDAT" && length == 0 && !data_seen) empty_idat.push_back(p);
         if (type == "IDAT" && length > 0) data_seen = true;
