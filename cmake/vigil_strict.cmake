@@ -7,7 +7,7 @@ if(VIGIL_SANITIZE)
   target_compile_options(vigil_strict INTERFACE -fsanitize=${VIGIL_SANITIZE} -fno-omit-frame-pointer
                                                 -fno-sanitize-recover=all)
   target_link_options(vigil_strict INTERFACE -fsanitize=${VIGIL_SANITIZE})
-  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")  # one known stb 2.27 bug: see the file
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")  # two known stb 2.27 bugs: see the file
     target_compile_options(vigil_strict INTERFACE "-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/sanitizer_ignorelist.txt")
   endif()
 endif()

@@ -1,5 +1,5 @@
 // Fuzz target: image decoding behind vigil/io/image_file.hpp - vigil's own PGM/PPM reader, stb_image
-// for the other formats behind our JPEG guard - with the size guard, to RGB and to grey.
+// for PNG, JPEG and BMP behind our PNG and JPEG guards - with the size guard, to RGB and to grey.
 #include <span>
 #include <vigil/io/image_file.hpp>
 
