@@ -215,7 +215,7 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
 ///   null pointer. An empty IDAT holds none of the compressed stream, so no pixel changes.
 /// The chunks (length, type, data, CRC) are walked as stb reads them, from IHDR to IEND; a file that
 /// does not start with IHDR is left to stb, which rejects it. Returns the bytes for stb when empty
-/// IDATs were left out, else an empty vector.
+/// IDATs were left out, else an empty vector (then the file goes to stb as it is).
 inline std::vector<unsigned char> checked_png(std::span<const unsigned char> b, const std::string& name) {
     if (b.size() < 16 || std::memcmp(b.data(), "\x89PNG\r\n\x1A\n", 8) != 0 || std::memcmp(b.data() + 12, "IHDR", 4) != 0)
         return {};
@@ -254,7 +254,8 @@ inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels,
                          long long max_pixels) {
     if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) fail("decode_image: " + name + " is larger than 2 GiB");
     if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '6')) return decode_pnm(bytes, name, max_pixels);
-    if (const auto png = checked_png(bytes, name); !png.empty()) return decode(png, channels, name, max_pixels);
+    const std::vector<unsigned char> png = checked_png(bytes, name);
+    if (!png.empty()) bytes = png;  // the same image without its leading empty IDATs
     check_jpeg_huffman_tables(bytes, name);
     int declared_width = 0, declared_height = 0, declared_channels = 0;
     if (stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &declared_width, &declared_height,
@@ -270,8 +271,8 @@ inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels,
     if (!out.data)
         fail("decode_image: " + name + " is not a decodable PNG/JPEG/BMP/PGM/PPM image (" +
              std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown reason") + ")");
-    // stb's PNM reader returned pixels for width 0 (found by fuzzing; PNMs no longer reach stb):
-    // no reader may hand to_image an image without pixels.
+    // No reader may hand to_image an image without pixels: stb's PNM reader did for width 0 (found
+    // by fuzzing); it is no longer compiled in, and this stays the guard for stb's other readers.
     if (out.width <= 0 || out.height <= 0)
         fail("decode_image: " + name + " declares an empty " + std::to_string(out.width) + "x" +
              std::to_string(out.height) + " image");
