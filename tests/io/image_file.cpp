@@ -13,6 +13,18 @@
 
 using namespace vigil;
 
+namespace {
+/// The bytes of `img` encoded by write_png (which writes only to a file).
+template <class Pixel>
+std::string png_bytes(image_view<const Pixel> img, const char* file) {
+    const auto path = std::filesystem::temp_directory_path() / file;
+    write_png(path, img);
+    std::string bytes = read_file(path, "test");
+    std::filesystem::remove(path);
+    return bytes;
+}
+}  // namespace
+
 TEST_CASE("image_file: PNG round trip keeps every pixel") {
     image<rgb8> img(5, 3);
     for (int y = 0; y < 3; ++y)
@@ -231,10 +243,7 @@ TEST_CASE("image_file: empty IDAT chunks before the image data change no pixel (
     image<rgb8> img(7, 4);
     for (int y = 0; y < 4; ++y)
         for (int x = 0; x < 7; ++x) img(x, y) = rgb8{std::uint8_t(x * 30), std::uint8_t(200 - y * 40), std::uint8_t(x * y)};
-    const auto path = std::filesystem::temp_directory_path() / "vigil_empty_idat.png";
-    write_png(path, img.cview());
-    const std::string png = read_file(path, "test");
-    std::filesystem::remove(path);
+    const std::string png = png_bytes(img.cview(), "vigil_empty_idat.png");
     const std::size_t first_idat = png.find("IDAT") - 4;  // the chunk starts with its length
     // Two empty IDATs: length 0, type, and the CRC-32 of "IDAT" (0x35AF061E, Python's zlib.crc32).
     const std::string empty_idat("\x00\x00\x00\x00IDAT\x35\xAF\x06\x1E", 12);
@@ -265,10 +274,7 @@ TEST_CASE("image_file: empty IDAT chunks before the image data change no pixel (
 TEST_CASE("image_file: a PNG chunk longer than the rest of the file is an error before stb allocates it (fuzzer finding)") {
     // stb_image grew its buffer to a declared IDAT length before reading the data: a 3x2 PNG
     // image with its IDAT length patched to 0x7FFFFFF0 made it ask for 2 GiB.
-    const auto path = std::filesystem::temp_directory_path() / "vigil_long_chunk.png";
-    write_png(path, image<gray8>(3, 2, gray8{9}).cview());
-    const std::string png = read_file(path, "test");
-    std::filesystem::remove(path);
+    const std::string png = png_bytes(image<gray8>(3, 2, gray8{9}).cview(), "vigil_long_chunk.png");
     const std::size_t idat = png.find("IDAT") - 4;
     const std::size_t follow = png.size() - idat - 8;  // bytes after the chunk's length and type
     std::string patched = png;
@@ -287,8 +293,9 @@ TEST_CASE("image_file: a PNG chunk longer than the rest of the file is an error 
 }
 
 TEST_CASE("image_file: formats vigil does not document (TGA, GIF) are errors, not stb decodes") {
-    // A valid 1x1 uncompressed 24-bit TGA (18-byte header, then B, G, R) and a GIF signature:
-    // stb's decoders for them are compiled out, so a corrupt one cannot reach them.
+    // A valid 1x1 uncompressed 24-bit TGA (18-byte header, then B, G, R: a stb build with all its
+    // decoders reads it as RGB 1, 2, 3) and a GIF signature: stb's decoders for them are compiled
+    // out, so a corrupt one cannot reach them.
     const std::string tga = std::string("\x00\x00\x02\x00\x00\x00\x00\x00\x00\x00\x00\x00\x01\x00\x01\x00\x18\x00", 18) + "\x03\x02\x01";
     CHECK_THROWS_WITH(decode_rgb(bytes_of(tga), "one.tga"), Catch::Contains("one.tga is not a decodable PNG/JPEG/BMP/PGM/PPM image"));
     const std::string gif = "GIF89a\x01\x00\x01\x00";
