@@ -10,6 +10,7 @@ option(VIGIL_EXAMPLES "Build vigil's examples" ${PROJECT_IS_TOP_LEVEL})
 option(VIGIL_TOOLS "Build vigil's command-line tools" ${PROJECT_IS_TOP_LEVEL})
 option(VIGIL_BENCH "Build the benchmarks against OpenCV / fuzzylite" OFF)
 option(VIGIL_WARNINGS_AS_ERRORS "-Wall -Wextra -Wpedantic -Werror for tests, examples, tools" ${PROJECT_IS_TOP_LEVEL})
+option(VIGIL_CHECKED "Build vigil's own programs with VIGIL_CHECKED=1 (bounds-checked views)" OFF)
 option(VIGIL_FUZZ "Also build the libFuzzer targets of tests/fuzz (clang)" OFF)
 set(VIGIL_SANITIZE "" CACHE STRING "Sanitizers for tests/examples, e.g. address,undefined")
 

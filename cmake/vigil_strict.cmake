@@ -3,6 +3,9 @@ add_library(vigil_strict INTERFACE)
 if(VIGIL_WARNINGS_AS_ERRORS)
   target_compile_options(vigil_strict INTERFACE -Wall -Wextra -Wpedantic -Werror)
 endif()
+if(VIGIL_CHECKED)  # the bounds-checked mode of vigil/core/config.hpp, for vigil's own programs
+  target_compile_definitions(vigil_strict INTERFACE VIGIL_CHECKED=1)
+endif()
 if(VIGIL_SANITIZE)
   target_compile_options(vigil_strict INTERFACE -fsanitize=${VIGIL_SANITIZE} -fno-omit-frame-pointer
                                                 -fno-sanitize-recover=all)

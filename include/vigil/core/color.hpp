@@ -22,7 +22,7 @@
 // gives exactly the values of the portable path, which is the reference.
 #include "vigil/core/detail/simd.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 // ---------------------------------------------------------------------------------------------
 // Pixel types of this header.
@@ -576,4 +576,4 @@ template <class Src>
     return out;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -12,7 +12,7 @@
 #include "vigil/core/geometry.hpp"
 #include "vigil/core/image_view.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Sets pixel (x, y) when it lies inside the image.
 template <class Pixel>
@@ -163,4 +163,4 @@ constexpr void draw_label(const image_view<Pixel>& img, point<int> origin, std::
     draw_text(img, {origin.x + scale, origin.y + scale}, text, ink, scale);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -14,7 +14,7 @@
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// The whole content of `path` (bytes, in a std::string: text parsers take it as it is, binary
 /// readers through bytes_of). Throws vigil::error "who: cannot open 'path': no such file" (or
@@ -48,4 +48,4 @@ namespace vigil::inline v0 {
     return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

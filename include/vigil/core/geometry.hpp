@@ -7,7 +7,7 @@
 
 #include "vigil/core/config.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 template <class T = int>
 struct point {
@@ -90,4 +90,4 @@ std::ostream& operator<<(std::ostream& os, const rect<T>& r) {
     return os << '[' << r.x << ", " << r.y << ", " << r.width << 'x' << r.height << ']';
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

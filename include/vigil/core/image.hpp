@@ -14,7 +14,7 @@
 #include "vigil/core/image_view.hpp"
 #include "vigil/core/pixel.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Owns width x height pixels of T, zero-initialised, each row starting on a 64-byte boundary
 /// when sizeof(T) divides 64 (grey, float); packed otherwise (3-byte colour). Deep-copies.
@@ -91,4 +91,4 @@ private:
     std::ptrdiff_t stride_ = 0;
 };
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

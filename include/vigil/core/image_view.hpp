@@ -10,7 +10,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/core/geometry.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// A width x height grid of T at `data`, row y starting at data + y * stride (stride counted in
 /// elements, stride >= width). Copying a view copies the pointer, never the pixels.
@@ -142,4 +142,4 @@ constexpr void fill(const image_view<T>& to, const std::remove_cv_t<T>& value) {
     }
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

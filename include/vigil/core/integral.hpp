@@ -16,7 +16,7 @@
 #include "vigil/core/image.hpp"
 #include "vigil/core/image_view.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 // Layout. For a W x H source every integral is (W+1) x (H+1), row 0 and column 0 hold zeros
 // (the tilted one excepted, see below), and entry (X, Y) sums the source over
@@ -536,4 +536,4 @@ private:
     image<SqSum> sqsum_;
 };
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -7,7 +7,7 @@
 
 #include "vigil/core/config.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 using gray8 = std::uint8_t;
 using gray32f = float;
@@ -37,4 +37,4 @@ inline std::ostream& operator<<(std::ostream& os, const bgr8& p) {
     return os << "bgr(" << int(p.b) << ", " << int(p.g) << ", " << int(p.r) << ')';
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

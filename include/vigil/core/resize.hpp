@@ -25,7 +25,7 @@
 #include "vigil/core/image_view.hpp"
 #include "vigil/core/pixel.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
 
@@ -429,4 +429,4 @@ inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> d
     detail::resize_linear_exact(src, dst, detail::resize_kernel::automatic);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

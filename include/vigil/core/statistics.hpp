@@ -13,7 +13,7 @@
 #include "vigil/core/image_view.hpp"
 #include "vigil/core/pixel.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// 256-bin histogram of an 8-bit grey view: bin v counts the pixels of value v.
 using histogram256 = std::array<std::uint64_t, 256>;
@@ -106,4 +106,4 @@ inline constexpr double hybrid_alpha = 0.66;
     return hybrid_intensity(sub(image, cheek), sub(image, forehead), alpha);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

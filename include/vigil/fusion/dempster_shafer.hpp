@@ -18,7 +18,7 @@
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// A subset of a frame of discernment with up to 16 hypotheses, as a bit mask: bit i set when
 /// hypothesis i belongs to the set. 0 is the empty set; all bits set is the whole frame
@@ -216,4 +216,4 @@ std::ostream& operator<<(std::ostream& os, const mass_function<Hypotheses>& m) {
     return os << '}';
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

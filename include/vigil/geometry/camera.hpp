@@ -12,7 +12,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/geometry/matrix.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Eq. 3.14: central projection of a point (Xs, Ys, Zs) in camera coordinates onto the undistorted
 /// image plane at focal length f, origin at the principal point: (f Xs / Zs, f Ys / Zs).
@@ -160,4 +160,4 @@ struct canonical_stereo {
     friend constexpr bool operator==(const canonical_stereo&, const canonical_stereo&) = default;
 };
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -47,7 +47,7 @@
 #include "vigil/geometry/camera.hpp"
 #include "vigil/geometry/matrix.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Why a PnP problem could not be solved (try_solve_epnp); solve_epnp throws vigil::error instead.
 enum class pnp_failure {
@@ -607,4 +607,4 @@ std::optional<pnp_result> try_solve(std::span<const vec3> object, std::span<cons
     return detail::epnp::reproject(object_points, image_points, k, r, t);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -38,7 +38,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/geometry/matrix.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Head-pose angles in radians; see the convention at the top of vigil/geometry/euler.hpp.
 struct yaw_pitch_roll {
@@ -103,4 +103,4 @@ inline constexpr double rotation_tolerance = 1e-6;
     return a;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -10,7 +10,7 @@
 
 #include "vigil/core/config.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// An R x C matrix of T in row-major order; `m(r, c)` is row r, column c.
 template <class T, std::size_t R, std::size_t C>
@@ -175,4 +175,4 @@ std::ostream& operator<<(std::ostream& os, const fixed_matrix<T, R, C>& m) {
     return os << ']';
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -39,7 +39,7 @@
 #include "vigil/core/file.hpp"
 #include "vigil/haar/cascade.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// The first eight bytes of every .vgc file.
 inline constexpr std::array<std::uint8_t, 8> cascade_binary_magic{0x89, 'V', 'G', 'C', '\r', '\n', 0x1A, '\n'};
@@ -353,4 +353,4 @@ inline void save_cascade(const cascade& c, const std::string& path) {
     return decode_cascade(bytes_of(read_file(path, "load_cascade_binary")), path);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

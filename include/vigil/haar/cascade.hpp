@@ -14,7 +14,7 @@
 #include "vigil/core/geometry.hpp"
 #include "vigil/haar/feature.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 enum class feature_kind { haar, lbp };
 
@@ -182,4 +182,4 @@ inline cascade cascade_from_tables(feature_kind kind, extent<int> window, int ca
     return c;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

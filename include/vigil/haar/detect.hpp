@@ -30,7 +30,7 @@
 #include "vigil/haar/detail/scan_avx2.hpp"
 #include "vigil/haar/group.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 struct detect_params {
     double scale_factor = 1.1;    // SF: the window grows by this factor per pyramid level (> 1)
@@ -734,4 +734,4 @@ inline raw_list raw_windows(const cascade& c, image_view<const gray8> image, con
     return {false, -r, sum};
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

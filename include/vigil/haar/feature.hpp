@@ -11,7 +11,7 @@
 #include "vigil/core/image_view.hpp"
 #include "vigil/core/integral.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// One rectangle of a Haar-like feature with its weight (OpenCV's "x y w h weight").
 /// Upright: the pixels x <= u < x + width, y <= v < y + height. Tilted (45°): the rectangle with
@@ -127,4 +127,4 @@ template <std::size_t N>
     return sum > threshold ? 1 : -1;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

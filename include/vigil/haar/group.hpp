@@ -14,7 +14,7 @@
 #include "vigil/core/config.hpp"
 #include "vigil/core/geometry.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// OpenCV's GROUP_EPS for cascade detections.
 inline constexpr double group_eps = 0.2;
@@ -116,4 +116,4 @@ inline int round_to_int(double v) { return static_cast<int>(std::nearbyint(v)); 
     return out;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

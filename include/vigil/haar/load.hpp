@@ -20,7 +20,7 @@
 #include "vigil/haar/cascade.hpp"
 #include "vigil/haar/detail/xml.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 namespace detail::cascade_xml {
 
@@ -250,4 +250,4 @@ inline cascade load_cascade(const std::string& path) {
     return parse_cascade(bytes, path);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -68,7 +68,7 @@
 #endif
 #endif
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
 
@@ -352,4 +352,4 @@ inline void write_png(const std::filesystem::path& path, image_view<const gray8>
     detail::write_png_pixels(path, view, 1);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -31,7 +31,7 @@
 #include "vigil/core/image.hpp"
 #include "vigil/core/image_view.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
 struct pfm_header_reader {
@@ -152,4 +152,4 @@ inline void write_pfm(const std::filesystem::path& path, image_view<const float>
         fail("write_pfm: cannot write " + path.string());
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -25,7 +25,7 @@
 #include "vigil/core/file.hpp"
 #include "vigil/core/geometry.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
 
@@ -124,4 +124,4 @@ inline constexpr int pts_max_points = 100000;
     return parse_pts(read_file(path, "read_pts"), in_quotes(path.string()));
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

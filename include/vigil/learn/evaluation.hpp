@@ -19,7 +19,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/core/geometry.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Sect. 4.1: "we consider t = 0.80 as a strict measure to confirm a detection D as contributing
 /// to TP". The PASCAL VOC convention is 0.5.
@@ -260,4 +260,4 @@ struct roc_point {
     return area_under_curve(std::span<const roc_point>(curve));
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -19,7 +19,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/learn/kmeans.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// One mixture component N(x | mean, covariance) with mixing coefficient pi_k = weight (Eq. 4.35).
 struct gaussian_component {
@@ -311,4 +311,4 @@ inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
     return fit_gmm(samples, gaussian_mixture(std::move(start)), options);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

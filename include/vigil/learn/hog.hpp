@@ -25,7 +25,7 @@
 #include <emmintrin.h>
 #endif
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Block normalisation.
 enum class hog_block_norm {
@@ -431,4 +431,4 @@ private:
     std::vector<pixel_votes> groups_[3];  // pixels voting into 1, 2 and 4 cells
 };
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

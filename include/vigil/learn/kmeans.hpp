@@ -17,7 +17,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/learn/detail/random.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Step 1 of Sect. 4.3.1: how the k initial means are chosen.
 enum class kmeans_init {
@@ -260,4 +260,4 @@ inline double kmeans_squared_distance(const double* a, const double* b, std::siz
     return kmeans(samples, dimension, std::span<const double>(centres), options);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -14,7 +14,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/learn/evaluation.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// One named line of (x, y) points; an empty colour picks one from a fixed palette.
 struct plot_series {
@@ -141,4 +141,4 @@ inline std::string number(double v, int precision = 2) {
     return p;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

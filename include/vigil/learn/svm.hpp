@@ -22,7 +22,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/learn/detail/random.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Parameters of the solver. The dual of Eq. 4.9 is solved with C = 1 / (2 lambda m): dividing
 /// Eq. 4.9 by 2 lambda gives LIBLINEAR's (1/2)|w|^2 + C sum_i hinge_i.
@@ -256,4 +256,4 @@ template <std::floating_point T>
     return train_linear_svm(std::span<const T>(samples), dimension, std::span<const int>(labels), options);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

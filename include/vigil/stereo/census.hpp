@@ -15,7 +15,7 @@
 #include "vigil/stereo/cost_volume.hpp"
 #include "vigil/stereo/detail/simd.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// What the window's pixels are compared with: the centre value I(p) (census cost E_cen) or the
 /// window mean (mean-normalised census E_mcen of Eq. 3.23).
@@ -318,4 +318,4 @@ inline void census_cost_volume(image_view<const gray8> left, image_view<const gr
     return volume;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

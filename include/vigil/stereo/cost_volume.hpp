@@ -20,7 +20,7 @@
 #include <sys/mman.h>
 #endif
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
 /// Owning, uninitialised storage for the large buffers of the matchers (cost volumes, summed
@@ -163,4 +163,4 @@ private:
     std::uint8_t invalid_ = 255;
 };
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -19,7 +19,7 @@
 #include "vigil/geometry/camera.hpp"
 #include "vigil/stereo/cost_volume.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Left-right check of two disparity maps: `left` holds, for left pixel x, the disparity d of its
 /// match x - d in the right image; `right` holds, for right pixel x', the disparity d' of its
@@ -209,4 +209,4 @@ struct disparity_errors {
     return e;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

@@ -17,7 +17,7 @@
 #include "vigil/stereo/cost_volume.hpp"
 #include "vigil/stereo/sgm.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// The row-optimal disparity map (integer disparities as float). Pixels whose optimal disparity
 /// has no right partner (x - d < 0) are invalid_disparity. Ties prefer keeping the previous
@@ -99,4 +99,4 @@ namespace vigil::inline v0 {
     return out;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

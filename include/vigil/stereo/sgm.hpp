@@ -19,7 +19,7 @@
 #include "vigil/stereo/cost_volume.hpp"
 #include "vigil/stereo/detail/simd.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// The smoothness term E_smooth(f_p, f_q) of Eq. 3.21 between neighbours along a path:
 ///  - sgm: Hirschmueller's 0 for equal disparities, p1 for a change by one, p2 for more;
@@ -414,4 +414,4 @@ image<float> semi_global_matching_impl(const cost_volume& costs, const sgm_optio
     return semi_global_matching(costs, o);
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

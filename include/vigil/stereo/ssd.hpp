@@ -15,7 +15,7 @@
 #include "vigil/stereo/census.hpp"
 #include "vigil/stereo/cost_volume.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 /// Eq. 3.22 with the left image as base: sum over i, j in [-k, k] of
 /// (L(x + i, y + j) - R(x - d + i, y + j))^2; window pixels outside an image replicate its border.
@@ -95,4 +95,4 @@ struct ssd_options {
     return volume;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

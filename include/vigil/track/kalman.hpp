@@ -15,7 +15,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/geometry/matrix.hpp"
 
-namespace vigil::inline v0 {
+namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
 
@@ -164,4 +164,4 @@ template <std::size_t Dims, class T = double>
     return f;
 }
 
-}  // namespace vigil::inline v0
+}  // namespace vigil::inline VIGIL_ABI

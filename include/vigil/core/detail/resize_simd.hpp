@@ -19,7 +19,7 @@
 #include "vigil/core/detail/simd.hpp"
 #include "vigil/core/pixel.hpp"
 
-namespace vigil::inline v0::detail {
+namespace vigil::inline VIGIL_ABI::detail {
 
 /// The kernels resize.hpp can run; `automatic` picks AVX2 where the CPU has it, else SSE2, else
 /// the portable loops. The tests force each one.
@@ -297,4 +297,4 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 
 #endif  // VIGIL_X86_SSE2
 
-}  // namespace vigil::inline v0::detail
+}  // namespace vigil::inline VIGIL_ABI::detail

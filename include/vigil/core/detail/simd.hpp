@@ -24,7 +24,7 @@
 #define VIGIL_X86_SSE2 0
 #endif
 
-namespace vigil::inline v0::detail {
+namespace vigil::inline VIGIL_ABI::detail {
 
 /// Which implementation a kernel uses. `automatic` picks the fastest the CPU runs; the others
 /// exist so that tests can run every path and compare them. Kernels without an AVX-512 version
@@ -74,4 +74,4 @@ inline bool use_avx512(simd_path path) {
     return path == simd_path::automatic && cpu_has_avx512();
 }
 
-}  // namespace vigil::inline v0::detail
+}  // namespace vigil::inline VIGIL_ABI::detail

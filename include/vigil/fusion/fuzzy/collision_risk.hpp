@@ -24,12 +24,13 @@
 #include <array>
 #include <cstddef>
 
+#include "vigil/core/config.hpp"
 #include "vigil/fusion/fuzzy/membership.hpp"
 #include "vigil/fusion/fuzzy/rule.hpp"
 #include "vigil/fusion/fuzzy/static_engine.hpp"
 #include "vigil/fusion/fuzzy/variable.hpp"
 
-namespace vigil::inline v0::fuzzy::collision_risk {
+namespace vigil::inline VIGIL_ABI::fuzzy::collision_risk {
 
 struct yaw_tag;
 struct pitch_tag;
@@ -153,4 +154,4 @@ constexpr auto eight_input_rules() {
 inline constexpr auto eight_input_engine =
     mamdani(inputs(yaw, pitch, roll, eye, yawning, nodding, distance, angle), outputs(risk), eight_input_rules());
 
-}  // namespace vigil::inline v0::fuzzy::collision_risk
+}  // namespace vigil::inline VIGIL_ABI::fuzzy::collision_risk

@@ -25,7 +25,7 @@
 #include "vigil/fusion/fuzzy/detail/math.hpp"
 #include "vigil/fusion/fuzzy/membership.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 enum class defuzzifier_kind : unsigned char {
     centroid,             // Eq. 8.18, the book's choice
@@ -154,4 +154,4 @@ constexpr double defuzzify(const Membership& mu, double minimum, double maximum,
     return nan;
 }
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

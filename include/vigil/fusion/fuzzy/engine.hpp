@@ -16,7 +16,7 @@
 #include "vigil/fusion/fuzzy/membership.hpp"
 #include "vigil/fusion/fuzzy/output_settings.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 struct named_term {
     std::string name;
@@ -308,4 +308,4 @@ private:
 
 inline std::vector<double> engine::evaluate(std::span<const double> crisp) const { return runtime_engine(*this).evaluate(crisp); }
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

@@ -42,7 +42,7 @@
 #include "vigil/core/file.hpp"
 #include "vigil/fusion/fuzzy/engine.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 namespace detail {
 
@@ -607,4 +607,4 @@ inline std::string to_fll(const engine& e, bool singleton_as_triangle = false) {
     return s;
 }
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

@@ -1,9 +1,10 @@
 // vigil/fusion/fuzzy/mamdani_operators.hpp — the operators of a Mamdani rule block.
 #pragma once
 
+#include "vigil/core/config.hpp"
 #include "vigil/fusion/fuzzy/norms.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 /// The book's engine (Sect. 8.4): AND = minimum, OR = maximum, implication = minimum.
 struct mamdani_operators {
@@ -13,4 +14,4 @@ struct mamdani_operators {
     friend constexpr bool operator==(const mamdani_operators&, const mamdani_operators&) = default;
 };
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

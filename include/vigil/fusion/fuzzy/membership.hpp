@@ -15,7 +15,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/fusion/fuzzy/detail/math.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 /// Two values closer than this compare equal in membership functions and maximum defuzzifiers
 /// (fuzzylite 6's `fuzzylite::macheps()` default).
@@ -359,4 +359,4 @@ struct term {
     membership_function function;
 };
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

@@ -5,9 +5,10 @@
 
 #include <string_view>
 
+#include "vigil/core/config.hpp"
 #include "vigil/fusion/fuzzy/detail/math.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 /// Conjunction / implication operators.
 enum class t_norm : unsigned char {
@@ -56,4 +57,4 @@ constexpr std::string_view fll_name(s_norm n) {
     return "?";
 }
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

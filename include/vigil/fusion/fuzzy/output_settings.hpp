@@ -2,11 +2,12 @@
 // what it reports when no rule fired; how an input variable treats values outside its range.
 #pragma once
 
+#include "vigil/core/config.hpp"
 #include "vigil/fusion/fuzzy/defuzzifier.hpp"
 #include "vigil/fusion/fuzzy/detail/math.hpp"
 #include "vigil/fusion/fuzzy/norms.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 /// What an input variable does with a crisp value outside [minimum, maximum]. NaN inputs are
 /// always an error (vigil::error naming the variable).
@@ -27,4 +28,4 @@ struct output_settings {
     friend constexpr bool operator==(const output_settings&, const output_settings&) = default;
 };
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

@@ -15,7 +15,7 @@
 #include "vigil/core/error.hpp"
 #include "vigil/fusion/fuzzy/norms.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 /// "variable Tag is term": reads the term's membership degree from the evaluation context.
 template <class Tag>
@@ -111,4 +111,4 @@ struct rule_builder {
 template <antecedent A>
 constexpr rule_builder<A> if_(A a) { return {a}; }
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

@@ -23,7 +23,7 @@
 #include "vigil/fusion/fuzzy/rule.hpp"
 #include "vigil/fusion/fuzzy/variable.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 template <class... V>
 struct inputs_t {
@@ -297,4 +297,4 @@ constexpr auto mamdani(inputs_t<In...> in, outputs_t<Out...> out, rules_t<R...> 
     return static_engine<inputs_t<In...>, outputs_t<Out...>, rules_t<R...>>(in, out, r, ops);
 }
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

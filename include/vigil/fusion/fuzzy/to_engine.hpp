@@ -7,11 +7,12 @@
 #include <utility>
 #include <vector>
 
+#include "vigil/core/config.hpp"
 #include "vigil/fusion/fuzzy/engine.hpp"
 #include "vigil/fusion/fuzzy/rule.hpp"
 #include "vigil/fusion/fuzzy/static_engine.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 namespace detail {
 template <class E, class Tag>
@@ -86,4 +87,4 @@ engine to_engine(const static_engine<In, Out, R>& s, std::string name = "engine"
     return e;
 }
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

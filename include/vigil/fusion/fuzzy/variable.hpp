@@ -18,7 +18,7 @@
 #include "vigil/fusion/fuzzy/output_settings.hpp"
 #include "vigil/fusion/fuzzy/rule.hpp"
 
-namespace vigil::inline v0::fuzzy {
+namespace vigil::inline VIGIL_ABI::fuzzy {
 
 /// A handle to term `index` of the variable tagged Tag.
 template <class Tag>
@@ -130,4 +130,4 @@ constexpr output_variable<Tag, sizeof...(Terms)> output(std::string_view name, d
     return detail::make_variable<output_variable<Tag, sizeof...(Terms)>>(name, minimum, maximum, terms...);
 }
 
-}  // namespace vigil::inline v0::fuzzy
+}  // namespace vigil::inline VIGIL_ABI::fuzzy

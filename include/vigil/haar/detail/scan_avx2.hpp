@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace vigil::inline v0::detail::cascade_engine {
+namespace vigil::inline VIGIL_ABI::detail::cascade_engine {
 
 struct program;
 struct level;
@@ -75,6 +75,6 @@ VIGIL_AVX2 inline __m256d uint_to_double(__m128i v) noexcept {
 }
 
 }  // namespace avx2
-}  // namespace vigil::inline v0::detail::cascade_engine
+}  // namespace vigil::inline VIGIL_ABI::detail::cascade_engine
 
 #endif

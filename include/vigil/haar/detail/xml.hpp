@@ -15,7 +15,7 @@
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
 
-namespace vigil::inline v0::detail::xml {
+namespace vigil::inline VIGIL_ABI::detail::xml {
 
 struct element {
     std::string name;
@@ -216,4 +216,4 @@ inline bool to_int(std::string_view token, long long& out) {
     return true;
 }
 
-}  // namespace vigil::inline v0::detail::xml
+}  // namespace vigil::inline VIGIL_ABI::detail::xml

@@ -8,7 +8,7 @@
 
 #include "vigil/core/config.hpp"
 
-namespace vigil::inline v0::detail {
+namespace vigil::inline VIGIL_ABI::detail {
 
 /// std::mt19937_64 (its output is fixed by the standard) with explicit conversions.
 class learn_random {
@@ -31,4 +31,4 @@ private:
     std::mt19937_64 engine_;
 };
 
-}  // namespace vigil::inline v0::detail
+}  // namespace vigil::inline VIGIL_ABI::detail

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include "vigil/core/config.hpp"
+
 #if defined(__SSE2__) && !defined(VIGIL_NO_SIMD)
 #include <emmintrin.h>
 #define VIGIL_STEREO_SSE2 1
@@ -12,7 +14,7 @@
 #define VIGIL_STEREO_SSE2 0
 #endif
 
-namespace vigil::inline v0::detail {
+namespace vigil::inline VIGIL_ABI::detail {
 
 /// True when the SSE2 kernels are compiled in.
 inline constexpr bool stereo_simd = VIGIL_STEREO_SSE2 != 0;
@@ -43,4 +45,4 @@ inline __m128i pack_counts(__m128i a, __m128i b, __m128i c, __m128i d) noexcept 
 }
 #endif
 
-}  // namespace vigil::inline v0::detail
+}  // namespace vigil::inline VIGIL_ABI::detail

@@ -5,12 +5,13 @@
 #include <cstddef>
 #include <initializer_list>
 
+#include "vigil/core/config.hpp"
 #include "vigil/fusion/fuzzy/defuzzifier.hpp"
 #include "vigil/fusion/fuzzy/membership.hpp"
 #include "vigil/fusion/fuzzy/norms.hpp"
 #include "vigil/fusion/fuzzy/output_settings.hpp"
 
-namespace vigil::inline v0::fuzzy::detail {
+namespace vigil::inline VIGIL_ABI::fuzzy::detail {
 
 /// One fired rule's consequent: output term index and activation degree (weight x antecedent).
 struct activation {
@@ -344,4 +345,4 @@ constexpr output_value infer_output(const membership_function* terms, activation
     return {value, fired};
 }
 
-}  // namespace vigil::inline v0::fuzzy::detail
+}  // namespace vigil::inline VIGIL_ABI::fuzzy::detail

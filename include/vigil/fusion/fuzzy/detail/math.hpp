@@ -12,7 +12,7 @@
 
 #include "vigil/core/config.hpp"
 
-namespace vigil::inline v0::fuzzy::detail {
+namespace vigil::inline VIGIL_ABI::fuzzy::detail {
 
 inline constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 inline constexpr double inf = std::numeric_limits<double>::infinity();
@@ -108,4 +108,4 @@ constexpr double nan_max(double a, double b) {
     return a > b ? a : b;
 }
 
-}  // namespace vigil::inline v0::fuzzy::detail
+}  // namespace vigil::inline VIGIL_ABI::fuzzy::detail
