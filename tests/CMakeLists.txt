@@ -84,6 +84,24 @@ endforeach()
 add_test(NAME consumer_find_package
          COMMAND ${CMAKE_COMMAND} -DVIGIL_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_fp
                  -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+# find_package(vigil COMPONENTS ...): present components configure, a missing one fails at once
+# naming its Debian package (Eigen hidden from the consumer), an unknown one fails naming the valid.
+if(TARGET vigil::eigen AND TARGET vigil::io)
+  add_test(NAME consumer_components
+           COMMAND ${CMAKE_COMMAND} -DVIGIL_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_co
+                   -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} "-DCOMPONENTS=io;eigen"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+endif()
+add_test(NAME consumer_component_missing
+         COMMAND ${CMAKE_COMMAND} -DVIGIL_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_cm
+                 -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -DCOMPONENTS=eigen
+                 -DCONSUMER_ARGS=-DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON "-DEXPECT_FAILURE=libeigen3-dev"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+add_test(NAME consumer_component_unknown
+         COMMAND ${CMAKE_COMMAND} -DVIGIL_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_cu
+                 -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -DCOMPONENTS=opencv
+                 "-DEXPECT_FAILURE=no component 'opencv'"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 add_test(NAME consumer_add_subdirectory
          COMMAND ${CMAKE_COMMAND} -DVIGIL_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_as
                  -DMODE=add_subdirectory -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)

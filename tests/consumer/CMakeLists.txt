@@ -1,8 +1,13 @@
 # A user's project: vigil found as an installed package or added as a subdirectory.
+# VIGIL_CONSUMER_COMPONENTS (find_package only): the components to require, e.g. "io;eigen".
 cmake_minimum_required(VERSION 3.23)
 project(vigil_consumer LANGUAGES CXX)
 if(VIGIL_CONSUMER_MODE STREQUAL "find_package")
-  find_package(vigil 0.1 REQUIRED CONFIG)
+  if(VIGIL_CONSUMER_COMPONENTS)
+    find_package(vigil 0.1 REQUIRED CONFIG COMPONENTS ${VIGIL_CONSUMER_COMPONENTS})
+  else()
+    find_package(vigil 0.1 REQUIRED CONFIG)
+  endif()
 else()
   add_subdirectory("${VIGIL_SOURCE}" vigil)
 endif()

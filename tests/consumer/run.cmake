@@ -1,5 +1,8 @@
 # Builds and runs tests/consumer against vigil, either installed (find_package) or as a
-# subdirectory. Invoked by CTest with -DVIGIL_SOURCE -DWORK -DMODE -DCXX.
+# subdirectory. Invoked by CTest with -DVIGIL_SOURCE -DWORK -DMODE -DCXX, and for find_package
+# optionally -DCOMPONENTS="io;eigen" (required components) and -DEXPECT_FAILURE=<regex>: then the
+# consumer's configure step must fail with a message matching it (a missing or unknown component),
+# and -DCONSUMER_ARGS=... passes extra arguments to that configure step.
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 function(run)
@@ -12,8 +15,18 @@ if(MODE STREQUAL "find_package")
   run(${CMAKE_COMMAND} -S "${VIGIL_SOURCE}" -B "${WORK}/vigil" -DCMAKE_CXX_COMPILER=${CXX}
       -DVIGIL_TESTS=OFF -DVIGIL_EXAMPLES=OFF -DVIGIL_TOOLS=OFF -DCMAKE_INSTALL_PREFIX=${WORK}/prefix)
   run(${CMAKE_COMMAND} --install "${WORK}/vigil")
-  run(${CMAKE_COMMAND} -S "${VIGIL_SOURCE}/tests/consumer" -B "${WORK}/build" -DCMAKE_CXX_COMPILER=${CXX}
-      -DCMAKE_PREFIX_PATH=${WORK}/prefix -DVIGIL_CONSUMER_MODE=find_package)
+  set(configure ${CMAKE_COMMAND} -S "${VIGIL_SOURCE}/tests/consumer" -B "${WORK}/build" -DCMAKE_CXX_COMPILER=${CXX}
+      -DCMAKE_PREFIX_PATH=${WORK}/prefix -DVIGIL_CONSUMER_MODE=find_package "-DVIGIL_CONSUMER_COMPONENTS=${COMPONENTS}"
+      ${CONSUMER_ARGS})
+  if(DEFINED EXPECT_FAILURE)
+    execute_process(COMMAND ${configure} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES "${EXPECT_FAILURE}")
+      message(FATAL_ERROR "expected the configure step to fail with '${EXPECT_FAILURE}', got (${rc}):\n${out}\n${err}")
+    endif()
+    message(STATUS "consumer (${MODE}, components ${COMPONENTS}) failed as expected")
+    return()
+  endif()
+  run(${configure})
 else()
   run(${CMAKE_COMMAND} -S "${VIGIL_SOURCE}/tests/consumer" -B "${WORK}/build" -DCMAKE_CXX_COMPILER=${CXX}
       -DVIGIL_CONSUMER_MODE=add_subdirectory -DVIGIL_SOURCE=${VIGIL_SOURCE})

@@ -1,7 +1,8 @@
 // Fuzz target: the vigil cascade format reader (vigil/haar/binary.hpp). The checksum would stop
 // almost every mutated input at the door, so the input is decoded twice: as it is, and with its
 // last four bytes replaced by the right CRC-32, which lets the fuzzer reach the tables. A cascade
-// that decodes must also re-encode to the same bytes and be safe to run over a small image.
+// that decodes must also re-encode to the same bytes and be safe to run over a small image; the
+// try_ and throwing forms of the decoder must agree.
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -12,12 +13,11 @@
 
 namespace {
 void decode_and_run(std::span<const std::uint8_t> bytes) {
-    try {
-        const vigil::cascade c = vigil::decode_cascade(bytes, "fuzz input");
-        if (vigil::encode_cascade(c) != std::vector<std::uint8_t>(bytes.begin(), bytes.end())) __builtin_trap();
-        vigil_fuzz::run_cascade(c);
-    } catch (const vigil::error&) {
-    }
+    const auto c = vigil_fuzz::agree(vigil::try_decode_cascade(bytes, "fuzz input"),
+                                     [&] { return vigil::decode_cascade(bytes, "fuzz input"); });
+    if (!c) return;
+    if (vigil::encode_cascade(*c) != std::vector<std::uint8_t>(bytes.begin(), bytes.end())) __builtin_trap();
+    vigil_fuzz::run_cascade(*c);
 }
 }  // namespace
 

@@ -28,8 +28,10 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -79,6 +81,8 @@ inline constexpr std::size_t stage_bytes = 8, tree_bytes = 4, node_bytes = 16, l
 inline constexpr std::size_t subset_words = 8;
 inline constexpr std::size_t min_haar_feature_bytes = 2 + 2 * 12, lbp_feature_bytes = 8;
 
+/// Writes the little-endian fields of a .vgc image. A value the format cannot hold is recorded
+/// as the failure (the first one only) and written as 0; the encoder checks failed() at the end.
 class writer {
 public:
     explicit writer(std::string source) : source_(std::move(source)) {}
@@ -94,60 +98,79 @@ public:
     void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
     void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
     void count(std::size_t n, const char* what) {
-        if (n > std::numeric_limits<std::uint32_t>::max()) fail(source_ + ": too many " + what + " for the format");
+        if (n > std::numeric_limits<std::uint32_t>::max()) return bad(std::string("too many ") + what + " for the format");
         u32(static_cast<std::uint32_t>(n));
     }
     void index(int v, const char* what) {
-        if (v < 0) fail(source_ + ": negative " + what + " " + std::to_string(v));
+        if (v < 0) return bad(std::string("negative ") + what + " " + std::to_string(v));
         u32(static_cast<std::uint32_t>(v));
     }
     /// Coordinates are stored as i16: cascades are trained on windows of tens of pixels.
     void coordinate(int v, const char* what) {
         if (v < std::numeric_limits<std::int16_t>::min() || v > std::numeric_limits<std::int16_t>::max())
-            fail(source_ + ": " + what + " " + std::to_string(v) + " does not fit the format's 16 bits");
+            return bad(std::string(what) + " " + std::to_string(v) + " does not fit the format's 16 bits");
         u16(static_cast<std::uint16_t>(static_cast<std::int16_t>(v)));
     }
+    void bad(const std::string& what) {
+        if (!failure_) failure_ = error(source_ + ": " + what);
+    }
+    [[nodiscard]] bool failed() const noexcept { return failure_.has_value(); }
+    [[nodiscard]] const error& failure() const { return *failure_; }
     std::vector<std::uint8_t>& bytes() { return out_; }
 
 private:
     std::string source_;
     std::vector<std::uint8_t> out_;
+    std::optional<error> failure_;
 };
 
+/// Reads the little-endian fields of a .vgc image. The first failure (a field past the end, a
+/// count that cannot fit, a check of the caller's) is kept and every later read gives 0 and reads
+/// nothing, like a stream's failbit: the decoder checks failed() where it must stop, and its
+/// message is the one of the first problem.
 class reader {
 public:
     reader(std::span<const std::uint8_t> bytes, std::string source) : in_(bytes), source_(std::move(source)) {}
 
-    /// Fails naming the offset where the element read last starts (or the current offset).
-    [[noreturn]] void bad(const std::string& what) const {
-        fail(source_ + ": offset " + std::to_string(element_) + ": " + what);
+    /// Records the failure (the first one only), naming the offset where the element read last
+    /// starts (or the current offset).
+    void bad(const std::string& what) {
+        if (!failure_) failure_ = error(source_ + ": offset " + std::to_string(element_) + ": " + what);
     }
+    [[nodiscard]] bool failed() const noexcept { return failure_.has_value(); }
+    [[nodiscard]] const error& failure() const { return *failure_; }
     std::size_t left() const noexcept { return in_.size() - at_; }
-    void need(std::size_t n, const char* what) {
+    bool need(std::size_t n, const char* what) {
+        if (failed()) return false;
         element_ = at_;
-        if (n > left())
+        if (n > left()) {
             bad(std::string(what) + " needs " + std::to_string(n) + " bytes, " + std::to_string(left()) + " are left (file truncated?)");
+            return false;
+        }
+        return true;
     }
     /// A count of elements of at least `each` bytes: checked against the bytes left before the
     /// caller allocates anything for it.
     std::size_t count(std::size_t each, const char* what) {
         const std::uint32_t n = u32(what);
-        if (static_cast<std::uint64_t>(n) * each > left())
+        if (static_cast<std::uint64_t>(n) * each > left()) {
             bad(std::to_string(n) + " " + what + " cannot fit in the " + std::to_string(left()) + " bytes left");
+            return 0;
+        }
         return n;
     }
     std::uint8_t u8(const char* what) {
-        need(1, what);
+        if (!need(1, what)) return 0;
         return in_[at_++];
     }
     std::uint32_t u16(const char* what) {
-        need(2, what);
+        if (!need(2, what)) return 0;
         const std::uint32_t v = in_[at_] | static_cast<std::uint32_t>(in_[at_ + 1]) << 8;
         at_ += 2;
         return v;
     }
     std::uint32_t u32(const char* what) {
-        need(4, what);
+        if (!need(4, what)) return 0;
         std::uint32_t v = 0;
         for (int k = 3; k >= 0; --k) v = v << 8 | in_[at_ + static_cast<std::size_t>(k)];
         at_ += 4;
@@ -155,18 +178,20 @@ public:
     }
     std::int32_t i32(const char* what) { return static_cast<std::int32_t>(u32(what)); }
     void skip(std::size_t n, const char* what) {
-        need(n, what);
-        at_ += n;
+        if (need(n, what)) at_ += n;
     }
     int index(const char* what) {
         const std::uint32_t v = u32(what);
-        if (v > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) bad(std::string(what) + " " + std::to_string(v) + " is out of range");
+        if (v > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {
+            bad(std::string(what) + " " + std::to_string(v) + " is out of range");
+            return 0;
+        }
         return static_cast<int>(v);
     }
     int coordinate(const char* what) { return static_cast<std::int16_t>(static_cast<std::uint16_t>(u16(what))); }
     float f32(const char* what) { return std::bit_cast<float>(u32(what)); }
     void zero(std::size_t n, const char* what) {
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < n && !failed(); ++i)
             if (u8(what) != 0) bad(std::string(what) + " must be zero");
     }
 
@@ -175,20 +200,22 @@ private:
     std::string source_;
     std::size_t at_ = 0;
     std::size_t element_ = 0;
+    std::optional<error> failure_;
 };
 
 }  // namespace detail::vgc
 
-/// The cascade in the vigil cascade format (layout at the top of this header). Throws vigil::error
-/// when the cascade is inconsistent (validate()) or a number does not fit the format.
-[[nodiscard]] inline std::vector<std::uint8_t> encode_cascade(const cascade& c, const std::string& source = "encode_cascade") {
-    validate(c, source);
+/// The cascade in the vigil cascade format (layout at the top of this header), or the error when
+/// the cascade is inconsistent (validate()) or a number does not fit the format.
+[[nodiscard]] inline result<std::vector<std::uint8_t>> try_encode_cascade(const cascade& c,
+                                                                         const std::string& source = "encode_cascade") {
+    if (auto v = try_validate(c, source); !v) return v.error();
     detail::vgc::writer w(source);
     for (const std::uint8_t b : cascade_binary_magic) w.u8(b);
     w.u32(cascade_binary_version);
     w.u8(c.kind == feature_kind::haar ? 0 : 1);
     for (int i = 0; i < 3; ++i) w.u8(0);
-    if (c.window.width > 0xFFFF || c.window.height > 0xFFFF) fail(source + ": window too large for the format");
+    if (c.window.width > 0xFFFF || c.window.height > 0xFFFF) w.bad("window too large for the format");
     w.u16(static_cast<std::uint32_t>(c.window.width));
     w.u16(static_cast<std::uint32_t>(c.window.height));
     w.u16(static_cast<std::uint32_t>(c.categories));
@@ -228,24 +255,33 @@ private:
         w.coordinate(f.block.width, "block width");
         w.coordinate(f.block.height, "block height");
     }
+    if (w.failed()) return w.failure();
     w.u32(crc32(w.bytes()));
     return std::move(w.bytes());
 }
 
-/// Decodes a .vgc image; `source` names it in error messages. Throws vigil::error on any damage:
-/// wrong magic or version, a count that cannot fit, a wrong checksum, trailing bytes, or a
+/// try_encode_cascade's bytes; fails with its error.
+[[nodiscard]] inline std::vector<std::uint8_t> encode_cascade(const cascade& c, const std::string& source = "encode_cascade") {
+    return try_encode_cascade(c, source).value();
+}
+
+/// Decodes a .vgc image; `source` names it in error messages. The cascade, or the error for any
+/// damage: wrong magic or version, a count that cannot fit, a wrong checksum, trailing bytes, or a
 /// cascade that fails validate().
-[[nodiscard]] inline cascade decode_cascade(std::span<const std::uint8_t> bytes, const std::string& source = "cascade") {
+[[nodiscard]] inline result<cascade> try_decode_cascade(std::span<const std::uint8_t> bytes, const std::string& source = "cascade") {
     using namespace detail::vgc;
     reader in(bytes, source);
     if (!is_cascade_binary(bytes)) in.bad("not a vigil cascade (the file does not start with the .vgc magic bytes)");
-    if (bytes.size() < header_bytes + 4) in.bad("file of " + std::to_string(bytes.size()) + " bytes is shorter than the header");
+    else if (bytes.size() < header_bytes + 4) in.bad("file of " + std::to_string(bytes.size()) + " bytes is shorter than the header");
+    if (in.failed()) return in.failure();
     const auto body = bytes.first(bytes.size() - 4);
     if (crc32(body) != reader(bytes.last(4), source).u32("checksum")) in.bad("checksum mismatch: the file is damaged");
+    if (in.failed()) return in.failure();
     in = reader(body, source);  // from here on the checksum is not part of the tables
     in.skip(cascade_binary_magic.size(), "magic");
     if (const auto v = in.u32("version"); v != cascade_binary_version)
         in.bad("version " + std::to_string(v) + ", this build reads version " + std::to_string(cascade_binary_version));
+    if (in.failed()) return in.failure();
     cascade c;
     const std::uint8_t kind = in.u8("kind");
     if (kind > 1) in.bad("feature kind " + std::to_string(kind) + ", expected 0 (Haar) or 1 (LBP)");
@@ -269,6 +305,7 @@ private:
         in.bad("the tables of " + std::to_string(stages) + " stages, " + std::to_string(trees) + " trees, " +
                std::to_string(nodes) + " nodes and " + std::to_string(features) + " features need at least " +
                std::to_string(tables) + " bytes, " + std::to_string(in.left()) + " are left");
+    if (in.failed()) return in.failure();  // the counts are checked: now allocate
     c.stages.resize(stages);
     std::size_t tree_sum = 0;
     for (auto& s : c.stages) {
@@ -276,9 +313,13 @@ private:
         s.tree_count = in.index("stage tree count");
         s.threshold = in.f32("stage threshold");
         tree_sum += static_cast<std::size_t>(s.tree_count);
-        if (tree_sum > trees) in.bad("the stages hold more than the " + std::to_string(trees) + " trees declared");
+        if (tree_sum > trees) {
+            in.bad("the stages hold more than the " + std::to_string(trees) + " trees declared");
+            break;
+        }
     }
-    if (tree_sum != trees) in.bad("the stages hold " + std::to_string(tree_sum) + " trees, the header declares " + std::to_string(trees));
+    if (tree_sum != trees && !in.failed()) in.bad("the stages hold " + std::to_string(tree_sum) + " trees, the header declares " + std::to_string(trees));
+    if (in.failed()) return in.failure();
     c.trees.resize(trees);
     std::size_t node_sum = 0;
     for (std::size_t k = 0; k < trees; ++k) {
@@ -287,9 +328,13 @@ private:
         t.first_leaf = static_cast<int>(node_sum + k);  // n + 1 leaves per tree of n nodes
         t.node_count = in.index("tree node count");
         node_sum += static_cast<std::size_t>(t.node_count);
-        if (node_sum > nodes) in.bad("the trees hold more than the " + std::to_string(nodes) + " nodes declared");
+        if (node_sum > nodes) {
+            in.bad("the trees hold more than the " + std::to_string(nodes) + " nodes declared");
+            break;
+        }
     }
-    if (node_sum != nodes) in.bad("the trees hold " + std::to_string(node_sum) + " nodes, the header declares " + std::to_string(nodes));
+    if (node_sum != nodes && !in.failed()) in.bad("the trees hold " + std::to_string(node_sum) + " nodes, the header declares " + std::to_string(nodes));
+    if (in.failed()) return in.failure();
     c.nodes.resize(nodes);
     for (auto& n : c.nodes) {
         n.feature = in.index("node feature");
@@ -315,7 +360,10 @@ private:
         c.haar_features.resize(features);
         for (auto& f : c.haar_features) {
             f.count = in.u8("rectangle count");
-            if (f.count < 2 || f.count > 3) in.bad("a Haar feature has " + std::to_string(f.count) + " rectangles, expected 2 or 3");
+            if (f.count < 2 || f.count > 3) {
+                in.bad("a Haar feature has " + std::to_string(f.count) + " rectangles, expected 2 or 3");
+                break;  // the rectangles below need a valid count
+            }
             const std::uint8_t tilted = in.u8("tilted flag");
             if (tilted > 1) in.bad("tilted flag " + std::to_string(tilted) + ", expected 0 or 1");
             f.tilted = tilted == 1;
@@ -329,28 +377,46 @@ private:
             }
         }
     }
-    if (in.left() != 0) {
+    if (!in.failed() && in.left() != 0) {
         in.need(0, "the end");  // report the offset where the extra bytes start
         in.bad(std::to_string(in.left()) + " bytes after the last table");
     }
-    validate(c, source);
+    if (in.failed()) return in.failure();
+    if (auto v = try_validate(c, source); !v) return v.error();
     return c;
 }
 
-/// Writes `c` to `path` in the vigil cascade format. Throws vigil::error when it cannot.
-inline void save_cascade(const cascade& c, const std::string& path) {
-    const std::vector<std::uint8_t> bytes = encode_cascade(c, path);
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    if (!out) fail("save_cascade: cannot open " + path + " for writing");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!out.flush()) fail("save_cascade: cannot write " + path);
+/// try_decode_cascade's cascade; fails with its error.
+[[nodiscard]] inline cascade decode_cascade(std::span<const std::uint8_t> bytes, const std::string& source = "cascade") {
+    return try_decode_cascade(bytes, source).value();
 }
 
+/// Writes `c` to `path` in the vigil cascade format, or gives the error when it cannot (the
+/// cascade's, or "save_cascade: cannot open 'path' for writing" / "cannot write 'path'").
+inline result<void> try_save_cascade(const cascade& c, const std::filesystem::path& path) {
+    auto bytes = try_encode_cascade(c, path.string());
+    if (!bytes) return bytes.error();
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) return error("save_cascade: cannot open " + in_quotes(path.string()) + " for writing");
+    out.write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
+    if (!out.flush()) return error("save_cascade: cannot write " + in_quotes(path.string()));
+    return {};
+}
+
+/// try_save_cascade; fails with its error.
+inline void save_cascade(const cascade& c, const std::filesystem::path& path) { try_save_cascade(c, path).value(); }
 
 /// Reads a .vgc file (no XML parser involved). vigil/haar/load.hpp's load_cascade reads both
-/// formats. Throws vigil::error.
-[[nodiscard]] inline cascade load_cascade_binary(const std::string& path) {
-    return decode_cascade(bytes_of(read_file(path, "load_cascade_binary")), path);
+/// formats. The cascade, or the error when the file cannot be read or is damaged.
+[[nodiscard]] inline result<cascade> try_load_cascade_binary(const std::filesystem::path& path) {
+    auto bytes = try_read_file(path, "load_cascade_binary");
+    if (!bytes) return bytes.error();
+    return try_decode_cascade(bytes_of(*bytes), path.string());
+}
+
+/// try_load_cascade_binary's cascade; fails with its error.
+[[nodiscard]] inline cascade load_cascade_binary(const std::filesystem::path& path) {
+    return try_load_cascade_binary(path).value();
 }
 
 }  // namespace vigil::inline VIGIL_ABI

@@ -79,76 +79,76 @@ struct cascade {
     friend bool operator==(const cascade&, const cascade&) = default;
 };
 
-/// Throws vigil::error (prefixed with `source`) unless the cascade is consistent: a positive
+/// The error (prefixed with `source`) unless the cascade is consistent: a positive
 /// window, at least one stage, every index in range, every tree with node_count + 1 leaves and
 /// branches inside the tree that only go forward (so a tree walk ends), every feature rectangle
 /// inside the window, finite numbers.
-inline void validate(const cascade& c, const std::string& source = "cascade") {
-    const auto bad = [&](const std::string& what) { fail(source + ": " + what); };
+inline result<void> try_validate(const cascade& c, const std::string& source = "cascade") {
+    const auto bad = [&](const std::string& what) { return error(source + ": " + what); };
     if (c.window.width <= 0 || c.window.height <= 0)
-        bad("window " + std::to_string(c.window.width) + "x" + std::to_string(c.window.height) + " is not positive");
-    if (c.stages.empty()) bad("no stages");
+        return bad("window " + std::to_string(c.window.width) + "x" + std::to_string(c.window.height) + " is not positive");
+    if (c.stages.empty()) return bad("no stages");
     if (c.kind == feature_kind::lbp && c.categories != 256)
-        bad("an LBP cascade needs 256 categories, got " + std::to_string(c.categories));
+        return bad("an LBP cascade needs 256 categories, got " + std::to_string(c.categories));
     if (c.kind == feature_kind::haar && c.categories != 0)
-        bad("a Haar cascade has ordered features, got " + std::to_string(c.categories) + " categories");
+        return bad("a Haar cascade has ordered features, got " + std::to_string(c.categories) + " categories");
     const int features = c.feature_count();
-    if (features == 0) bad("no features");
+    if (features == 0) return bad("no features");
     std::size_t next_tree = 0;
     for (std::size_t s = 0; s < c.stages.size(); ++s) {
         const auto& st = c.stages[s];
         if (st.tree_count <= 0 || st.first_tree != static_cast<int>(next_tree) ||
             static_cast<std::size_t>(st.first_tree) + static_cast<std::size_t>(st.tree_count) > c.trees.size())
-            bad("stage " + std::to_string(s) + " has an invalid tree range");
-        if (!(st.threshold == st.threshold)) bad("stage " + std::to_string(s) + " threshold is not a number");
+            return bad("stage " + std::to_string(s) + " has an invalid tree range");
+        if (!(st.threshold == st.threshold)) return bad("stage " + std::to_string(s) + " threshold is not a number");
         next_tree += static_cast<std::size_t>(st.tree_count);
     }
-    if (next_tree != c.trees.size()) bad("trees not covered by the stages");
+    if (next_tree != c.trees.size()) return bad("trees not covered by the stages");
     std::size_t next_node = 0, next_leaf = 0;
     for (std::size_t t = 0; t < c.trees.size(); ++t) {
         const auto& tr = c.trees[t];
         const std::string name = "tree " + std::to_string(t);
         if (tr.node_count <= 0 || tr.first_node != static_cast<int>(next_node) || tr.first_leaf != static_cast<int>(next_leaf))
-            bad(name + " has an invalid node or leaf range");
+            return bad(name + " has an invalid node or leaf range");
         next_node += static_cast<std::size_t>(tr.node_count);
         next_leaf += static_cast<std::size_t>(tr.node_count) + 1;
-        if (next_node > c.nodes.size() || next_leaf > c.leaves.size()) bad(name + " runs past the node or leaf table");
+        if (next_node > c.nodes.size() || next_leaf > c.leaves.size()) return bad(name + " runs past the node or leaf table");
         for (int n = 0; n < tr.node_count; ++n) {
             const auto& node = c.nodes[static_cast<std::size_t>(tr.first_node + n)];
             if (node.feature < 0 || node.feature >= features)
-                bad(name + " node " + std::to_string(n) + ": feature index " + std::to_string(node.feature) +
+                return bad(name + " node " + std::to_string(n) + ": feature index " + std::to_string(node.feature) +
                     " is out of range (the cascade has " + std::to_string(features) + " features)");
             for (const int branch : {node.left, node.right}) {
                 if (branch > 0 && branch >= tr.node_count)
-                    bad(name + " node " + std::to_string(n) + ": branch to node " + std::to_string(branch) +
+                    return bad(name + " node " + std::to_string(n) + ": branch to node " + std::to_string(branch) +
                         " outside the tree of " + std::to_string(tr.node_count) + " nodes");
                 // Children come after their parent (as every trainer writes them): this is what
                 // makes the walk in detect() end, a branch back to a node would loop forever.
                 if (branch > 0 && branch <= n)
-                    bad(name + " node " + std::to_string(n) + ": branch back to node " + std::to_string(branch) +
+                    return bad(name + " node " + std::to_string(n) + ": branch back to node " + std::to_string(branch) +
                         " (children must follow their parent)");
                 if (branch <= 0 && branch < -tr.node_count)  // not -branch: INT_MIN cannot be negated
-                    bad(name + " node " + std::to_string(n) + ": leaf " + std::to_string(-static_cast<long long>(branch)) +
+                    return bad(name + " node " + std::to_string(n) + ": leaf " + std::to_string(-static_cast<long long>(branch)) +
                         " outside the tree");
             }
-            if (!(node.threshold == node.threshold)) bad(name + " node threshold is not a number");
+            if (!(node.threshold == node.threshold)) return bad(name + " node threshold is not a number");
         }
     }
-    if (next_node != c.nodes.size() || next_leaf != c.leaves.size()) bad("nodes or leaves not covered by the trees");
+    if (next_node != c.nodes.size() || next_leaf != c.leaves.size()) return bad("nodes or leaves not covered by the trees");
     if (c.kind == feature_kind::lbp && c.subsets.size() != c.nodes.size() * static_cast<std::size_t>(c.subset_words()))
-        bad("LBP subsets: expected " + std::to_string(c.subset_words()) + " words per node");
+        return bad("LBP subsets: expected " + std::to_string(c.subset_words()) + " words per node");
     const rect<int> win{0, 0, c.window.width, c.window.height};
     for (std::size_t f = 0; f < c.haar_features.size(); ++f) {
         const auto& hf = c.haar_features[f];
         const std::string name = "feature " + std::to_string(f);
-        if (hf.count < 2 || hf.count > 3) bad(name + " has " + std::to_string(hf.count) + " rectangles, expected 2 or 3");
+        if (hf.count < 2 || hf.count > 3) return bad(name + " has " + std::to_string(hf.count) + " rectangles, expected 2 or 3");
         for (int i = 0; i < hf.count; ++i) {
             const auto& r = hf.rects[static_cast<std::size_t>(i)].box;
             const bool inside = hf.tilted ? (r.width >= 0 && r.height >= 0 && r.y >= 0 && r.x - r.height >= 0 &&
                                              r.x + r.width <= win.width && r.y + r.width + r.height <= win.height)
                                           : (r.width >= 0 && r.height >= 0 && win.contains(r));
             if (!inside)
-                bad(name + " rectangle " + std::to_string(i) + " [" + std::to_string(r.x) + " " + std::to_string(r.y) +
+                return bad(name + " rectangle " + std::to_string(i) + " [" + std::to_string(r.x) + " " + std::to_string(r.y) +
                     " " + std::to_string(r.width) + " " + std::to_string(r.height) + "] leaves the " +
                     std::to_string(win.width) + "x" + std::to_string(win.height) + " window");
         }
@@ -156,9 +156,13 @@ inline void validate(const cascade& c, const std::string& source = "cascade") {
     for (std::size_t f = 0; f < c.lbp_features.size(); ++f) {
         const auto& b = c.lbp_features[f].block;
         if (b.width <= 0 || b.height <= 0 || !win.contains(rect<int>{b.x, b.y, 3 * b.width, 3 * b.height}))
-            bad("LBP feature " + std::to_string(f) + " leaves the window");
+            return bad("LBP feature " + std::to_string(f) + " leaves the window");
     }
+    return {};
 }
+
+/// Fails with try_validate's error unless the cascade is consistent.
+inline void validate(const cascade& c, const std::string& source = "cascade") { try_validate(c, source).value(); }
 
 /// A cascade from constant tables, as tools/cascade_to_header writes them (a cascade compiled
 /// into the program, no XML parser at run time). Validated; throws vigil::error when inconsistent.

@@ -72,9 +72,9 @@ namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
 
-inline std::string read_image_bytes(const std::filesystem::path& path, const char* what) {
-    std::string bytes = read_file(path, what);
-    if (bytes.empty()) fail(std::string(what) + ": " + in_quotes(path.string()) + " is empty");
+inline result<std::string> read_image_bytes(const std::filesystem::path& path, const char* what) {
+    auto bytes = try_read_file(path, what);
+    if (bytes && bytes->empty()) return error(std::string(what) + ": " + in_quotes(path.string()) + " is empty");
     return bytes;
 }
 
@@ -85,8 +85,8 @@ struct decoded_pixels {
     int channels = 0;  // of `data`: what stb was asked for, or the PNM's own (1 or 3)
 };
 
-inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
-                         long long max_pixels);
+inline result<decoded_pixels> decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
+                                     long long max_pixels);
 
 }  // namespace detail
 
@@ -103,7 +103,7 @@ namespace detail {
 /// width, height and maximum value, the samples one character after the maximum value. Samples
 /// become 8-bit pixels as cv::imread makes them: a byte as it is when maxval <= 255 (no
 /// rescaling), else the high byte of the big-endian 16-bit sample.
-inline decoded_pixels decode_pnm(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
+inline result<decoded_pixels> decode_pnm(std::span<const unsigned char> bytes, const std::string& name, long long max_pixels) {
     std::size_t i = 2;  // after "P5" / "P6"
     long long field[3] = {};  // width, height, maximum value
     for (long long& value : field) {
@@ -118,17 +118,17 @@ inline decoded_pixels decode_pnm(std::span<const unsigned char> bytes, const std
         while (i < bytes.size() && bytes[i] >= '0' && bytes[i] <= '9') {
             value = value * 10 + (bytes[i++] - '0');
             if (value > (1LL << 24))
-                fail("decode_image: " + name + " has a PNM header number above 2^24 (width, height or maximum value)");
+                return error("decode_image: " + name + " has a PNM header number above 2^24 (width, height or maximum value)");
         }
     }
     const auto [width, height, maxval] = field;
     if (width * height > max_pixels)
-        fail("decode_image: " + name + " declares " + std::to_string(width) + "x" + std::to_string(height) +
-             " pixels, more than the limit of " + std::to_string(max_pixels));
+        return error("decode_image: " + name + " declares " + std::to_string(width) + "x" + std::to_string(height) +
+                     " pixels, more than the limit of " + std::to_string(max_pixels));
     if (width <= 0 || height <= 0)
-        fail("decode_image: " + name + " declares an empty " + std::to_string(width) + "x" + std::to_string(height) + " image");
+        return error("decode_image: " + name + " declares an empty " + std::to_string(width) + "x" + std::to_string(height) + " image");
     if (maxval <= 0 || maxval > 65535)
-        fail("decode_image: " + name + " has a PNM maximum value of " + std::to_string(maxval) + ", expected 1 to 65535");
+        return error("decode_image: " + name + " has a PNM maximum value of " + std::to_string(maxval) + ", expected 1 to 65535");
     decoded_pixels out;
     out.width = static_cast<int>(width);
     out.height = static_cast<int>(height);
@@ -138,10 +138,10 @@ inline decoded_pixels decode_pnm(std::span<const unsigned char> bytes, const std
     const std::size_t data = i + 1;
     const long long have = static_cast<long long>(bytes.size()) - static_cast<long long>(data);
     if (have < static_cast<long long>(count * sample))
-        fail("decode_image: " + name + " is a truncated PNM: " + std::to_string(std::max(have, 0LL)) +
-             " bytes of pixel data, " + std::to_string(count * sample) + " expected");
+        return error("decode_image: " + name + " is a truncated PNM: " + std::to_string(std::max(have, 0LL)) +
+                     " bytes of pixel data, " + std::to_string(count * sample) + " expected");
     out.data = {static_cast<unsigned char*>(std::malloc(count)), std::free};
-    if (!out.data) fail("decode_image: " + name + ": out of memory");
+    if (!out.data) return error("decode_image: " + name + ": out of memory");
     for (std::size_t k = 0; k < count; ++k) out.data.get()[k] = bytes[data + sample * k];  // the high byte
     return out;
 }
@@ -152,13 +152,13 @@ inline decoded_pixels decode_pnm(std::span<const unsigned char> bytes, const std
 /// bytes skipped between segments, the entropy-coded data after each SOS skipped up to the next
 /// marker (FF 00 stuffing and RSTn are data) - and reject any table with more than 256 codes.
 /// Every table stb could read is checked; a file where one of them is corrupt is corrupt anyway.
-inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const std::string& name) {
+inline result<void> check_jpeg_huffman_tables(std::span<const unsigned char> b, const std::string& name) {
     const std::size_t size = b.size();
     // SOI as stb finds it: FF, any number of FF fill bytes, D8 (found by fuzzing: FF FF D8).
     std::size_t i = 0;
-    if (size < 2 || b[0] != 0xFF) return;
+    if (size < 2 || b[0] != 0xFF) return {};
     while (i < size && b[i] == 0xFF) ++i;
-    if (i >= size || b[i] != 0xD8) return;
+    if (i >= size || b[i] != 0xD8) return {};
     ++i;
     const auto at = [&](std::size_t k) -> unsigned { return k < size ? b[k] : 0u; };  // stb reads 0 past the end
     while (i < size) {
@@ -167,9 +167,9 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
             continue;
         }
         while (i < size && b[i] == 0xFF) ++i;  // fill bytes
-        if (i >= size) return;
+        if (i >= size) return {};
         const unsigned marker = b[i++];
-        if (marker == 0xD9) return;                                                     // EOI
+        if (marker == 0xD9) return {};                                                     // EOI
         if (marker == 0x00 || marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) continue;  // no length
         const std::size_t length = at(i) << 8 | at(i + 1);
         if (marker == 0xC4) {  // DHT: tables one after another, as stb's loop reads them
@@ -179,8 +179,8 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
                 unsigned codes = 0;
                 for (std::size_t k = 1; k <= 16; ++k) codes += at(p + k);
                 if (codes > 256)
-                    fail("decode_image: " + name + " has a JPEG Huffman table of " + std::to_string(codes) +
-                         " codes at byte " + std::to_string(p) + ", at most 256 are possible");
+                    return error("decode_image: " + name + " has a JPEG Huffman table of " + std::to_string(codes) +
+                                 " codes at byte " + std::to_string(p) + ", at most 256 are possible");
                 p += 17 + codes;
                 left -= 17 + static_cast<long long>(codes);
             }
@@ -194,7 +194,7 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
                 }
                 std::size_t j = i + 1;
                 while (j < size && b[j] == 0xFF) ++j;
-                if (j >= size) return;
+                if (j >= size) return {};
                 if (b[j] == 0x00 || (b[j] >= 0xD0 && b[j] <= 0xD7)) {  // stuffed 0xFF or a restart marker
                     i = j + 1;
                     continue;
@@ -204,6 +204,7 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
             }
         }
     }
+    return {};
 }
 
 /// Two guards for PNGs ahead of stb_image (Debian's 2022 copy), both found by fuzzing:
@@ -215,10 +216,10 @@ inline void check_jpeg_huffman_tables(std::span<const unsigned char> b, const st
 ///   null pointer. An empty IDAT holds none of the compressed stream, so no pixel changes.
 /// The chunks (length, type, data, CRC) are walked as stb reads them, from IHDR to IEND; a file that
 /// does not start with IHDR is left to stb, which rejects it. Returns the bytes for stb when empty
-/// IDATs were left out, else an empty vector (then the file goes to stb as it is).
-inline std::vector<unsigned char> checked_png(std::span<const unsigned char> b, const std::string& name) {
+/// IDATs were left out, else an empty vector (then the file goes to stb as it is), or the error.
+inline result<std::vector<unsigned char>> checked_png(std::span<const unsigned char> b, const std::string& name) {
     if (b.size() < 16 || std::memcmp(b.data(), "\x89PNG\r\n\x1A\n", 8) != 0 || std::memcmp(b.data() + 12, "IHDR", 4) != 0)
-        return {};
+        return std::vector<unsigned char>{};
     std::vector<std::size_t> empty_idat;  // offsets of the 12-byte chunks to leave out
     bool data_seen = false;
     for (std::size_t p = 8; b.size() - p >= 8;) {  // a chunk's length and type are there
@@ -229,16 +230,16 @@ inline std::vector<unsigned char> checked_png(std::span<const unsigned char> b, 
         if (follow < 4 || follow - 4 < length) {  // (an empty IDAT cut inside its CRC reached stb too)
             std::string shown;  // the type as text, other bytes as '?'
             for (const char c : type) shown += (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ? c : '?';
-            fail("decode_image: " + name + " is a truncated PNG: chunk '" + shown + "' at byte " + std::to_string(p) +
-                 " declares " + std::to_string(length) + " bytes, " + std::to_string(follow) +
-                 " follow its header (the data and a 4-byte CRC expected)");
+            return error("decode_image: " + name + " is a truncated PNG: chunk '" + shown + "' at byte " + std::to_string(p) +
+                         " declares " + std::to_string(length) + " bytes, " + std::to_string(follow) +
+                         " follow its header (the data and a 4-byte CRC expected)");
         }
         if (type == "IDAT" && length == 0 && !data_seen) empty_idat.push_back(p);
         if (type == "IDAT" && length > 0) data_seen = true;
         if (type == "IEND") break;
         p += 12 + length;
     }
-    if (empty_idat.empty()) return {};
+    if (empty_idat.empty()) return std::vector<unsigned char>{};
     std::vector<unsigned char> out;
     out.reserve(b.size() - 12 * empty_idat.size());
     const unsigned char* from = b.data();
@@ -250,32 +251,33 @@ inline std::vector<unsigned char> checked_png(std::span<const unsigned char> b, 
     return out;
 }
 
-inline decoded_pixels decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
-                         long long max_pixels) {
-    if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) fail("decode_image: " + name + " is larger than 2 GiB");
+inline result<decoded_pixels> decode(std::span<const unsigned char> bytes, int channels, const std::string& name,
+                                     long long max_pixels) {
+    if (bytes.size() > static_cast<std::size_t>(INT32_MAX)) return error("decode_image: " + name + " is larger than 2 GiB");
     if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '6')) return decode_pnm(bytes, name, max_pixels);
-    const std::vector<unsigned char> png = checked_png(bytes, name);
-    if (!png.empty()) bytes = png;  // the same image without its leading empty IDATs
-    check_jpeg_huffman_tables(bytes, name);
+    const auto png = checked_png(bytes, name);
+    if (!png) return png.error();
+    if (!png->empty()) bytes = *png;  // the same image without its leading empty IDATs
+    if (auto tables = check_jpeg_huffman_tables(bytes, name); !tables) return tables.error();
     int declared_width = 0, declared_height = 0, declared_channels = 0;
     if (stbi_info_from_memory(bytes.data(), static_cast<int>(bytes.size()), &declared_width, &declared_height,
                               &declared_channels) &&
         static_cast<long long>(declared_width) * declared_height > max_pixels)
-        fail("decode_image: " + name + " declares " + std::to_string(declared_width) + "x" +
-             std::to_string(declared_height) + " pixels, more than the limit of " + std::to_string(max_pixels));
+        return error("decode_image: " + name + " declares " + std::to_string(declared_width) + "x" +
+                     std::to_string(declared_height) + " pixels, more than the limit of " + std::to_string(max_pixels));
     decoded_pixels out;
     int file_channels = 0;
     out.data.reset(stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &out.width, &out.height,
                                          &file_channels, channels));
     out.channels = channels;
     if (!out.data)
-        fail("decode_image: " + name + " is not a decodable PNG/JPEG/BMP/PGM/PPM image (" +
-             std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown reason") + ")");
+        return error("decode_image: " + name + " is not a decodable PNG/JPEG/BMP/PGM/PPM image (" +
+                     std::string(stbi_failure_reason() ? stbi_failure_reason() : "unknown reason") + ")");
     // No reader may hand to_image an image without pixels: stb's PNM reader did for width 0 (found
     // by fuzzing); it is no longer compiled in, and this stays the guard for stb's other readers.
     if (out.width <= 0 || out.height <= 0)
-        fail("decode_image: " + name + " declares an empty " + std::to_string(out.width) + "x" +
-             std::to_string(out.height) + " image");
+        return error("decode_image: " + name + " declares an empty " + std::to_string(out.width) + "x" +
+                     std::to_string(out.height) + " image");
     return out;
 }
 
@@ -307,49 +309,81 @@ image<Pixel> to_image(const decoded_pixels& px) {
 }  // namespace detail
 
 /// Decodes an encoded image held in memory to 8-bit RGB. `name` appears in error messages; an
-/// image that declares more than `max_pixels` pixels is rejected before it is decoded.
+/// image that declares more than `max_pixels` pixels is rejected before it is decoded. The image,
+/// or the error "decode_image: <name> ...".
+[[nodiscard]] inline result<image<rgb8>> try_decode_rgb(std::span<const unsigned char> bytes, const std::string& name = "buffer",
+                                                        long long max_pixels = image_file_max_pixels) {
+    auto px = detail::decode(bytes, 3, name, max_pixels);
+    if (!px) return px.error();
+    return detail::to_image<rgb8>(*px);
+}
+
+/// try_decode_rgb's image; fails with its error.
 [[nodiscard]] inline image<rgb8> decode_rgb(std::span<const unsigned char> bytes, const std::string& name = "buffer",
                                             long long max_pixels = image_file_max_pixels) {
-    return detail::to_image<rgb8>(detail::decode(bytes, 3, name, max_pixels));
+    return try_decode_rgb(bytes, name, max_pixels).value();
 }
 
 /// Decodes an encoded image held in memory to 8-bit grey, with stb's grey weights for colour
-/// images (see read_gray). Errors and `max_pixels` as decode_rgb.
-[[nodiscard]] inline image<gray8> decode_gray(std::span<const unsigned char> bytes, const std::string& name = "buffer",
-                                              long long max_pixels = image_file_max_pixels) {
-    return detail::to_image<gray8>(detail::decode(bytes, 1, name, max_pixels));
+/// images (see read_gray). Errors and `max_pixels` as try_decode_rgb.
+[[nodiscard]] inline result<image<gray8>> try_decode_gray(std::span<const unsigned char> bytes, const std::string& name = "buffer",
+                                                          long long max_pixels = image_file_max_pixels) {
+    auto px = detail::decode(bytes, 1, name, max_pixels);
+    if (!px) return px.error();
+    return detail::to_image<gray8>(*px);
 }
 
-/// Reads an image file as 8-bit RGB (grey files are replicated to three channels).
-/// Throws vigil::error naming the file when it is missing, empty or not decodable.
-[[nodiscard]] inline image<rgb8> read_rgb(const std::filesystem::path& path) {
-    return decode_rgb(bytes_of(detail::read_image_bytes(path, "read_rgb")), in_quotes(path.string()));
+/// try_decode_gray's image; fails with its error.
+[[nodiscard]] inline image<gray8> decode_gray(std::span<const unsigned char> bytes, const std::string& name = "buffer",
+                                              long long max_pixels = image_file_max_pixels) {
+    return try_decode_gray(bytes, name, max_pixels).value();
 }
+
+/// Reads an image file as 8-bit RGB (grey files are replicated to three channels): the image, or
+/// the error naming the file when it is missing, empty or not decodable.
+[[nodiscard]] inline result<image<rgb8>> try_read_rgb(const std::filesystem::path& path) {
+    auto bytes = detail::read_image_bytes(path, "read_rgb");
+    if (!bytes) return bytes.error();
+    return try_decode_rgb(bytes_of(*bytes), in_quotes(path.string()));
+}
+
+/// try_read_rgb's image; fails with its error.
+[[nodiscard]] inline image<rgb8> read_rgb(const std::filesystem::path& path) { return try_read_rgb(path).value(); }
 
 /// Reads an image file as 8-bit grey with stb's own conversion for colour files,
 /// (77 R + 150 G + 29 B) >> 8 — NOT OpenCV's: for cv::imread(IMREAD_GRAYSCALE)-compatible grey, read
-/// RGB and convert with vigil::rgb_to_gray (vigil/core/color.hpp).
-[[nodiscard]] inline image<gray8> read_gray(const std::filesystem::path& path) {
-    return decode_gray(bytes_of(detail::read_image_bytes(path, "read_gray")), in_quotes(path.string()));
+/// RGB and convert with vigil::to_gray (vigil/core/color.hpp). Errors as try_read_rgb.
+[[nodiscard]] inline result<image<gray8>> try_read_gray(const std::filesystem::path& path) {
+    auto bytes = detail::read_image_bytes(path, "read_gray");
+    if (!bytes) return bytes.error();
+    return try_decode_gray(bytes_of(*bytes), in_quotes(path.string()));
 }
+
+/// try_read_gray's image; fails with its error.
+[[nodiscard]] inline image<gray8> read_gray(const std::filesystem::path& path) { return try_read_gray(path).value(); }
 
 namespace detail {
 template <class Pixel>
-void write_png_pixels(const std::filesystem::path& path, image_view<const Pixel> view, int channels) {
+result<void> write_png_pixels(const std::filesystem::path& path, image_view<const Pixel> view, int channels) {
     require_non_empty(view, "write_png");
     const int ok = stbi_write_png(path.string().c_str(), view.width(), view.height(), channels, view.data(),
                                   static_cast<int>(view.stride() * static_cast<std::ptrdiff_t>(sizeof(Pixel))));
-    if (!ok) fail("write_png: cannot write '" + path.string() + "'");
+    if (!ok) return error("write_png: cannot write '" + path.string() + "'");
+    return {};
 }
 }  // namespace detail
 
-/// Writes an RGB image as PNG. Throws vigil::error when the file cannot be written.
-inline void write_png(const std::filesystem::path& path, image_view<const rgb8> view) {
-    detail::write_png_pixels(path, view, 3);
+/// Writes an RGB image as PNG, or gives the error "write_png: cannot write 'path'". An empty view
+/// is a broken precondition (fail).
+inline result<void> try_write_png(const std::filesystem::path& path, image_view<const rgb8> view) {
+    return detail::write_png_pixels(path, view, 3);
 }
-/// Writes a grey image as PNG.
-inline void write_png(const std::filesystem::path& path, image_view<const gray8> view) {
-    detail::write_png_pixels(path, view, 1);
+/// Writes a grey image as PNG; as the RGB overload.
+inline result<void> try_write_png(const std::filesystem::path& path, image_view<const gray8> view) {
+    return detail::write_png_pixels(path, view, 1);
 }
+/// try_write_png; fails with its error.
+inline void write_png(const std::filesystem::path& path, image_view<const rgb8> view) { try_write_png(path, view).value(); }
+inline void write_png(const std::filesystem::path& path, image_view<const gray8> view) { try_write_png(path, view).value(); }
 
 }  // namespace vigil::inline VIGIL_ABI

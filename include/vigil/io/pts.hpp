@@ -41,8 +41,8 @@ public:
         ++number_;
         return true;
     }
-    [[noreturn]] void error(const std::string& what) const {
-        fail("read_pts: " + name_ + " line " + std::to_string(number_) + ": " + what);
+    [[nodiscard]] vigil::error error(const std::string& what) const {
+        return vigil::error("read_pts: " + name_ + " line " + std::to_string(number_) + ": " + what);
     }
     static std::string_view trim(std::string_view s) {
         while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
@@ -73,55 +73,72 @@ inline bool parse_number(std::string_view& s, double& out) {
 /// The largest n_points a file may declare (the biggest common schemes have a few hundred).
 inline constexpr int pts_max_points = 100000;
 
-/// Parses .pts text; `name` names the source in error messages.
-[[nodiscard]] inline std::vector<point<double>> parse_pts(std::string_view text, const std::string& name = "pts text") {
+/// Parses .pts text; `name` names the source in error messages. The points, or the error
+/// "read_pts: <name> line <n>: <what>".
+[[nodiscard]] inline result<std::vector<point<double>>> try_parse_pts(std::string_view text,
+                                                                      const std::string& name = "pts text") {
     detail::pts_lines lines(text, name);
     std::string_view line;
+    // The next non-empty line into `line`; false at the end of the file.
     const auto next_content = [&]() {
         do {
-            if (!lines.next(line)) lines.error("unexpected end of file");
+            if (!lines.next(line)) return false;
         } while (line.empty());
+        return true;
     };
-    next_content();
-    if (line.substr(0, 8) != "version:") lines.error("expected 'version: 1', got '" + std::string(line) + "'");
+    const auto unexpected_end = [&] { return lines.error("unexpected end of file"); };
+    if (!next_content()) return unexpected_end();
+    if (line.substr(0, 8) != "version:") return lines.error("expected 'version: 1', got '" + std::string(line) + "'");
     std::string_view rest = line.substr(8);
     double version = 0;
     if (!detail::parse_number(rest, version) || !detail::pts_lines::trim(rest).empty() || version != 1.0)
-        lines.error("expected 'version: 1', got '" + std::string(line) + "'");
-    next_content();
-    if (line.substr(0, 9) != "n_points:") lines.error("expected 'n_points: N', got '" + std::string(line) + "'");
+        return lines.error("expected 'version: 1', got '" + std::string(line) + "'");
+    if (!next_content()) return unexpected_end();
+    if (line.substr(0, 9) != "n_points:") return lines.error("expected 'n_points: N', got '" + std::string(line) + "'");
     rest = line.substr(9);
     double declared = 0;
     if (!detail::parse_number(rest, declared) || !detail::pts_lines::trim(rest).empty() || declared < 0 ||
         declared != std::floor(declared) || declared > pts_max_points)
-        lines.error("expected a point count from 0 to " + std::to_string(pts_max_points) + " after 'n_points:', got '" +
-                    std::string(line) + "'");
-    next_content();
-    if (line != "{") lines.error("expected '{', got '" + std::string(line) + "'");
+        return lines.error("expected a point count from 0 to " + std::to_string(pts_max_points) +
+                           " after 'n_points:', got '" + std::string(line) + "'");
+    if (!next_content()) return unexpected_end();
+    if (line != "{") return lines.error("expected '{', got '" + std::string(line) + "'");
     std::vector<point<double>> points;
     points.reserve(static_cast<std::size_t>(declared));
     for (;;) {
-        next_content();
+        if (!next_content()) return unexpected_end();
         if (line == "}") break;
         std::string_view s = line;
         point<double> p;
         if (!detail::parse_number(s, p.x) || !detail::parse_number(s, p.y) || !detail::pts_lines::trim(s).empty())
-            lines.error("expected two finite numbers 'x y' or '}', got '" + std::string(line) + "'");
+            return lines.error("expected two finite numbers 'x y' or '}', got '" + std::string(line) + "'");
         if (points.size() == static_cast<std::size_t>(declared))
-            lines.error("more points than the " + std::to_string(static_cast<int>(declared)) + " declared");
+            return lines.error("more points than the " + std::to_string(static_cast<int>(declared)) + " declared");
         points.push_back(p);
     }
     if (points.size() != static_cast<std::size_t>(declared))
-        lines.error("'}' after " + std::to_string(points.size()) + " points, " + std::to_string(static_cast<int>(declared)) +
-                    " declared");
+        return lines.error("'}' after " + std::to_string(points.size()) + " points, " +
+                           std::to_string(static_cast<int>(declared)) + " declared");
     while (lines.next(line))
-        if (!line.empty()) lines.error("unexpected text after '}': '" + std::string(line) + "'");
+        if (!line.empty()) return lines.error("unexpected text after '}': '" + std::string(line) + "'");
     return points;
 }
 
-/// Reads a .pts file; throws vigil::error naming the file and line on any problem.
+/// try_parse_pts's points; fails with its error.
+[[nodiscard]] inline std::vector<point<double>> parse_pts(std::string_view text, const std::string& name = "pts text") {
+    return try_parse_pts(text, name).value();
+}
+
+/// Reads a .pts file: the points, or the error naming the file and line of the problem.
+[[nodiscard]] inline result<std::vector<point<double>>> try_read_pts(const std::filesystem::path& path) {
+    auto text = try_read_file(path, "read_pts");
+    if (!text) return text.error();
+    return try_parse_pts(*text, in_quotes(path.string()));
+}
+
+/// try_read_pts's points; fails with its error.
 [[nodiscard]] inline std::vector<point<double>> read_pts(const std::filesystem::path& path) {
-    return parse_pts(read_file(path, "read_pts"), in_quotes(path.string()));
+    return try_read_pts(path).value();
 }
 
 }  // namespace vigil::inline VIGIL_ABI

@@ -37,27 +37,29 @@ struct element {
     }
 };
 
-/// Parses `text` (the whole file) and returns the root element. `source` names the file in
-/// messages. Throws vigil::error "<source>:<line>: <what>" on malformed input.
+/// Parses `text` (the whole file) into its root element. `source` names the file in messages:
+/// malformed input gives the error "<source>:<line>: <what>".
 class parser {
 public:
     parser(std::string_view text, std::string source) : text_(text), source_(std::move(source)) {}
 
-    element parse_document() {
-        skip_misc();
-        if (at_end()) fail_here("no root element (empty or truncated file)");
-        element root = parse_element(0);
-        skip_misc();
-        if (!at_end()) fail_here("text after the root element </" + root.name + ">");
+    result<element> parse_document() {
+        if (auto r = skip_misc(); !r) return r.error();
+        if (at_end()) return error_here("no root element (empty or truncated file)");
+        auto root = parse_element(0);
+        if (!root) return root;
+        if (auto r = skip_misc(); !r) return r.error();
+        if (!at_end()) return error_here("text after the root element </" + root->name + ">");
         return root;
     }
 
 private:
     static constexpr int max_depth = 64;
 
-    [[noreturn]] void fail_here(const std::string& what) const {
-        fail(source_ + ":" + std::to_string(line_) + ": " + what);
+    [[nodiscard]] error error_at(int line, const std::string& what) const {
+        return error(source_ + ":" + std::to_string(line) + ": " + what);
     }
+    [[nodiscard]] error error_here(const std::string& what) const { return error_at(line_, what); }
     [[nodiscard]] bool at_end() const noexcept { return pos_ >= text_.size(); }
     [[nodiscard]] bool starts(std::string_view s) const noexcept { return text_.substr(pos_, s.size()) == s; }
     void advance(std::size_t n) {
@@ -72,102 +74,119 @@ private:
     void skip_space() {
         while (!at_end() && is_space(text_[pos_])) advance(1);
     }
-    void skip_until(std::string_view end, const char* what) {
+    result<void> skip_until(std::string_view end, const char* what) {
         const std::size_t found = text_.find(end, pos_);
-        if (found == std::string_view::npos) fail_here(std::string("unterminated ") + what);
+        if (found == std::string_view::npos) return error_here(std::string("unterminated ") + what);
         advance(found + end.size() - pos_);
+        return {};
     }
     // Whitespace, comments, processing instructions and declarations between elements.
-    void skip_misc() {
+    result<void> skip_misc() {
         for (;;) {
             skip_space();
-            if (starts("<!--")) skip_until("-->", "comment");
-            else if (starts("<?")) skip_until("?>", "processing instruction");
-            else if (starts("<!")) skip_until(">", "declaration");
-            else return;
+            result<void> r;
+            if (starts("<!--")) r = skip_until("-->", "comment");
+            else if (starts("<?")) r = skip_until("?>", "processing instruction");
+            else if (starts("<!")) r = skip_until(">", "declaration");
+            else return {};
+            if (!r) return r;
         }
     }
-    std::string parse_name() {
+    result<std::string> parse_name() {
         const std::size_t start = pos_;
         while (!at_end() && is_name_char(text_[pos_])) advance(1);
-        if (pos_ == start) fail_here("expected an element or attribute name");
+        if (pos_ == start) return error_here("expected an element or attribute name");
         return std::string(text_.substr(start, pos_ - start));
     }
-    void append_text(std::string& out, std::string_view raw) {
+    result<void> append_text(std::string& out, std::string_view raw) {
         for (std::size_t i = 0; i < raw.size(); ++i) {
             if (raw[i] != '&') {
                 out += raw[i];
                 continue;
             }
             const std::size_t semi = raw.find(';', i);
-            if (semi == std::string_view::npos) fail_here("unterminated entity reference");
+            if (semi == std::string_view::npos) return error_here("unterminated entity reference");
             const std::string_view entity = raw.substr(i + 1, semi - i - 1);
             if (entity == "lt") out += '<';
             else if (entity == "gt") out += '>';
             else if (entity == "amp") out += '&';
             else if (entity == "quot") out += '"';
             else if (entity == "apos") out += '\'';
-            else fail_here("unknown entity &" + std::string(entity) + ";");
+            else return error_here("unknown entity &" + std::string(entity) + ";");
             i = semi;
         }
+        return {};
     }
-    element parse_element(int depth) {
-        if (depth > max_depth) fail_here("elements nested deeper than 64 levels");
-        if (!starts("<")) fail_here("expected '<'");
-        element e;
-        e.line = line_;
-        advance(1);
-        e.name = parse_name();
+    // The attributes of a start tag up to its '>' or '/>'; sets `empty` for '/>'.
+    result<void> parse_attributes(element& e, bool& empty) {
         for (;;) {
             skip_space();
-            if (at_end()) fail_here("truncated start tag <" + e.name);
-            if (starts("/>")) {
-                advance(2);
-                return e;
+            if (at_end()) return error_here("truncated start tag <" + e.name);
+            if (starts("/>") || starts(">")) {
+                empty = starts("/>");
+                advance(empty ? 2 : 1);
+                return {};
             }
-            if (starts(">")) {
-                advance(1);
-                break;
-            }
-            std::string key = parse_name();
+            auto key = parse_name();
+            if (!key) return key.error();
             skip_space();
-            if (!starts("=")) fail_here("expected '=' after attribute " + key + " of <" + e.name + ">");
+            if (!starts("=")) return error_here("expected '=' after attribute " + *key + " of <" + e.name + ">");
             advance(1);
             skip_space();
-            if (at_end() || (text_[pos_] != '"' && text_[pos_] != '\'')) fail_here("expected a quoted value for " + key);
+            if (at_end() || (text_[pos_] != '"' && text_[pos_] != '\'')) return error_here("expected a quoted value for " + *key);
             const char quote = text_[pos_];
             advance(1);
             const std::size_t end = text_.find(quote, pos_);
-            if (end == std::string_view::npos) fail_here("unterminated attribute value of " + key);
+            if (end == std::string_view::npos) return error_here("unterminated attribute value of " + *key);
             std::string value;
-            append_text(value, text_.substr(pos_, end - pos_));
+            if (auto r = append_text(value, text_.substr(pos_, end - pos_)); !r) return r.error();
             advance(end + 1 - pos_);
-            e.attributes.emplace_back(std::move(key), std::move(value));
+            e.attributes.emplace_back(std::move(*key), std::move(value));
         }
+    }
+    // The end tag </name> of `e`, after its "</".
+    result<void> parse_end_tag(const element& e) {
+        const int end_line = line_;
+        auto closing = parse_name();
+        if (!closing) return closing.error();
+        if (*closing != e.name)
+            return error_at(end_line, "</" + *closing + "> closes <" + e.name + "> opened at line " + std::to_string(e.line));
+        skip_space();
+        if (!starts(">")) return error_here("expected '>' after </" + *closing);
+        advance(1);
+        return {};
+    }
+    result<element> parse_element(int depth) {
+        if (depth > max_depth) return error_here("elements nested deeper than 64 levels");
+        if (!starts("<")) return error_here("expected '<'");
+        element e;
+        e.line = line_;
+        advance(1);
+        auto name = parse_name();
+        if (!name) return name.error();
+        e.name = std::move(*name);
+        bool empty = false;
+        if (auto r = parse_attributes(e, empty); !r) return r.error();
+        if (empty) return e;
         // Content: character data, comments, child elements, then the end tag.
         for (;;) {
-            if (at_end()) fail_here("truncated file: <" + e.name + "> opened at line " + std::to_string(e.line) + " is never closed");
+            if (at_end()) return error_here("truncated file: <" + e.name + "> opened at line " + std::to_string(e.line) + " is never closed");
             if (starts("<!--")) {
-                skip_until("-->", "comment");
+                if (auto r = skip_until("-->", "comment"); !r) return r.error();
             } else if (starts("</")) {
                 advance(2);
-                const int end_line = line_;
-                const std::string closing = parse_name();
-                if (closing != e.name)
-                    fail(source_ + ":" + std::to_string(end_line) + ": </" + closing + "> closes <" + e.name +
-                         "> opened at line " + std::to_string(e.line));
-                skip_space();
-                if (!starts(">")) fail_here("expected '>' after </" + closing);
-                advance(1);
+                if (auto r = parse_end_tag(e); !r) return r.error();
                 return e;
             } else if (starts("<![CDATA[")) {
-                fail_here("CDATA sections are not supported");
+                return error_here("CDATA sections are not supported");
             } else if (starts("<")) {
-                e.children.push_back(parse_element(depth + 1));
+                auto child = parse_element(depth + 1);
+                if (!child) return child;
+                e.children.push_back(std::move(*child));
             } else {
                 const std::size_t next = text_.find('<', pos_);
                 const std::size_t end = next == std::string_view::npos ? text_.size() : next;
-                append_text(e.text, text_.substr(pos_, end - pos_));
+                if (auto r = append_text(e.text, text_.substr(pos_, end - pos_)); !r) return r.error();
                 advance(end - pos_);
             }
         }
@@ -179,7 +198,9 @@ private:
     int line_ = 1;
 };
 
-inline element parse(std::string_view text, std::string source) { return parser(text, std::move(source)).parse_document(); }
+inline result<element> parse(std::string_view text, std::string source) {
+    return parser(text, std::move(source)).parse_document();
+}
 
 /// Splits character data into whitespace-separated tokens.
 inline std::vector<std::string_view> tokens(std::string_view text) {
