@@ -4,6 +4,7 @@
 #pragma once
 
 #include "vigil/fusion/dempster_shafer.hpp"
+#include "vigil/fusion/frame_of_discernment.hpp"
 #include "vigil/fusion/fuzzy/collision_risk.hpp"
 #include "vigil/fusion/fuzzy/defuzzifier.hpp"
 #include "vigil/fusion/fuzzy/engine.hpp"
@@ -16,3 +17,4 @@
 #include "vigil/fusion/fuzzy/static_engine.hpp"
 #include "vigil/fusion/fuzzy/to_engine.hpp"
 #include "vigil/fusion/fuzzy/variable.hpp"
+#include "vigil/fusion/mass_function.hpp"

@@ -127,6 +127,8 @@ TEST_CASE("temporal_average (Eq. 7.24)", "[dempster]") {
                       Catch::Contains("expected one weight per frame"));
     const std::array<double, 2> negative{1.0, -1.0};
     CHECK_THROWS_WITH(temporal_average(history, negative), Catch::Contains("weight 1 is -1"));
+    const std::array<double, 2> infinite{1.0, std::numeric_limits<double>::infinity()};
+    CHECK_THROWS_WITH(temporal_average(history, infinite), Catch::Contains("expected a finite non-negative number"));
 }
 
 TEST_CASE("mass_function: bad input", "[dempster]") {
@@ -192,6 +194,9 @@ TEST_CASE("capacity overflow is a clear error", "[dempster]") {
     two.add(w, 0.25);  // an existing set: no new focal set
     CHECK_THROWS_WITH(two.add(h12, 0.1), Catch::Contains("beyond the capacity of 2"));
     CHECK(two.size() == 2);  // unchanged by the failed add
+    CHECK(two[h01] == 0.5);
+    CHECK(two[w] == 0.5);
+    CHECK(two[h12] == 0.0);
 
     const std::array<mass_function<frame16, 2>, 2> history{mass_function<frame16, 2>{{h01, 0.5}, {w, 0.5}},
                                                            mass_function<frame16, 2>{{h12, 0.5}, {w, 0.5}}};
