@@ -2,15 +2,7 @@
 // vehicle frame of Table 7.1). subset<lane_frame> and subset<vehicle_evidence::frame> are
 // different types with no conversion between them.
 // expect-error: dempster_shafer_foreign_frame.cpp:[0-9:]+ error: (cannot convert|no viable conversion from) .*subset<lane_frame>.* to .*subset<vigil::.*vehicle_evidence::frame>
-#include <array>
-#include <string_view>
-#include <vigil/fusion/dempster_shafer.hpp>
-
-enum class lane { left, ego, right };
-struct lane_frame {
-    using hypothesis = lane;
-    static constexpr std::array<std::string_view, 3> names{"left", "ego", "right"};
-};
+#include "lane_frame.hpp"
 
 int main() {
     namespace ve = vigil::vehicle_evidence;

@@ -1,15 +1,7 @@
 // Must not compile: Dempster's rule over mass functions of two different frames (the vehicle frame
 // of Table 7.1 and a lane frame). dempster_combine takes two mass functions of one type.
 // expect-error: dempster_shafer_mixed_frames.cpp:[0-9:]+ error: no matching function for call to .*dempster_combine
-#include <array>
-#include <string_view>
-#include <vigil/fusion/dempster_shafer.hpp>
-
-enum class lane { left, ego, right };
-struct lane_frame {
-    using hypothesis = lane;
-    static constexpr std::array<std::string_view, 3> names{"left", "ego", "right"};
-};
+#include "lane_frame.hpp"
 
 int main() {
     namespace ve = vigil::vehicle_evidence;

@@ -223,8 +223,10 @@ full_mass<N> random_mass(std::mt19937& rng, dense<N>& reference) {
     std::vector<std::pair<std::uint64_t, double>> drawn;
     double total = 0;
     for (int i = 0; i < count; ++i) {
-        drawn.emplace_back(pick_set(rng), pick_weight(rng));
-        total += drawn.back().second;
+        const std::uint64_t bits = pick_set(rng);  // drawn in this order on every compiler
+        const double weight = pick_weight(rng);
+        drawn.emplace_back(bits, weight);
+        total += weight;
     }
     full_mass<N> m;
     reference.fill(0.0);

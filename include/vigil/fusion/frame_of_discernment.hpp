@@ -30,7 +30,8 @@
 namespace vigil::inline VIGIL_ABI {
 
 /// A type describing a frame of discernment: `hypothesis`, an enum whose enumerators 0 .. N-1
-/// are the N hypotheses (1 <= N <= 64), and `names`, N printable names in that order.
+/// are the N hypotheses (1 <= N <= 64), and `names`, a constexpr std::array of their N printable
+/// names in that order.
 template <class Frame>
 concept frame_of_discernment =
     std::is_enum_v<typename Frame::hypothesis> &&

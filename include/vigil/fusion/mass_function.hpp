@@ -29,10 +29,10 @@ template <frame_of_discernment Frame>
 inline constexpr std::size_t default_focal_capacity =
     non_empty_subsets<Frame> < 32 ? static_cast<std::size_t>(non_empty_subsets<Frame>) : 32;
 
-/// A basic belief assignment over Frame with at most Capacity focal sets. Every focal set A has
-/// m(A) in (0, 1]; m(empty) = 0 (Eq. 7.22) holds by construction, and the masses sum to 1
+/// A basic belief assignment over Frame with at most Capacity focal sets, each of positive mass.
+/// m(empty) = 0 (Eq. 7.22) holds by construction; every mass is in [0, 1] and the masses sum to 1
 /// (Eq. 7.23) once validate()d: the list constructor validates; add() lets a caller build a mass
-/// function step by step and validate it at the end.
+/// function step by step and validate it at the end (Dempster's rule validates its sources).
 ///
 /// Capacity: a mass function that would need more than Capacity focal sets is an error. add()
 /// and the constructors fail with vigil::error (thrown, or the failure handler without
