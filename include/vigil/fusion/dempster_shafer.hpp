@@ -83,8 +83,9 @@ struct combination_outcome {
     std::size_t source_count = 2;  // of how many
 };
 
-/// a ⊕ b (Eq. 7.25 for two sources): the products of the focal sets pairwise, O(|F1| |F2|), those
-/// with equal intersections merged, the disjoint ones summed into K, the rest normalised.
+/// a ⊕ b (Eq. 7.25 for two sources): the |F1| |F2| products of the focal sets pairwise, those
+/// with equal intersections merged (a scan of at most Capacity sets each), the disjoint ones
+/// summed into K, the rest normalised.
 template <class Mass>
 constexpr combination_failure combine_two(const Mass& a, const Mass& b, combination<Mass>& out) {
     a.validate();
