@@ -3,6 +3,7 @@
 // log-likelihood, singular covariances and bad input.
 #include <catch2/catch.hpp>
 
+#include "error_forms.hpp"
 #include "test_data.hpp"
 
 #if VIGIL_HAVE_EIGEN
@@ -170,6 +171,29 @@ TEST_CASE("GMM: bad input gets a clear vigil::error", "[learn][gmm]") {
     const vigil::gaussian_mixture g({{1.0, m, I}});
     CHECK_THROWS_WITH(g.log_density(Eigen::VectorXd::Zero(3)), Catch::Contains("3 values"));
     CHECK_THROWS_WITH(vigil::fit_gmm(Eigen::MatrixXd::Zero(4, 3), g), Catch::Contains("3 columns"));
+}
+
+TEST_CASE("GMM: the try_ forms return the errors the plain forms throw, and the same fit", "[learn][gmm]") {
+    Eigen::MatrixXd line(50, 2);  // all samples on y = 2x: a singular covariance without regularisation
+    for (int n = 0; n < 50; ++n) line.row(n) << n * 0.1, n * 0.2;
+    vigil::gmm_options o;
+    o.regularisation = 0;
+    vigil_test::same_failure(vigil::try_fit_gmm(line, 1, o), [&] { return vigil::fit_gmm(line, 1, o); },
+                             "covariance is singular or not positive definite");
+    Eigen::MatrixXd bad = line;
+    bad(2, 1) = std::numeric_limits<double>::quiet_NaN();
+    vigil_test::same_failure(vigil::try_fit_gmm(bad, 1), [&] { return vigil::fit_gmm(bad, 1); },
+                             "fit_gmm: value 1 of sample 2 is not finite");
+    const Eigen::VectorXd m = Eigen::VectorXd::Zero(2);
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(2, 2);
+    const std::vector<vigil::gaussian_component> heavy{{0.7, m, I}, {0.7, m, I}};
+    vigil_test::same_failure(vigil::gaussian_mixture::try_make(heavy), [&] { return vigil::gaussian_mixture(heavy); },
+                             "weights sum to 1.400000, not 1");
+    const auto tried = vigil::try_fit_gmm(line, 1);
+    REQUIRE(tried);
+    const auto plain = vigil::fit_gmm(line, 1);
+    CHECK(tried->components()[0].covariance == plain.components()[0].covariance);
+    CHECK(tried->log_likelihoods == plain.log_likelihoods);
 }
 
 #else

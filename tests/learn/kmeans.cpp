@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "error_forms.hpp"
 #include "test_data.hpp"
 #include "vigil/learn/kmeans.hpp"
 
@@ -186,6 +187,30 @@ TEST_CASE("k-means: bad input gets a clear vigil::error", "[learn][kmeans]") {
     CHECK_THROWS_WITH(vigil::kmeans(table_4_1, 2, 2, o), Catch::Contains("max_iterations"));
     CHECK_THROWS_WITH(vigil::kmeans_update(table_4_1, 2, std::vector<int>{0, 1, 2, 0}, std::vector<double>(4, 0.0)),
                       Catch::Contains("label 2"));
+}
+
+TEST_CASE("k-means: try_kmeans returns the errors kmeans throws, and the same clustering", "[learn][kmeans]") {
+    const std::vector<double> empty;
+    vigil_test::same_failure(vigil::try_kmeans(empty, 2, 1), [&] { return vigil::kmeans(empty, 2, 1); }, "no samples");
+    vigil_test::same_failure(vigil::try_kmeans(table_4_1, 2, 5), [&] { return vigil::kmeans(table_4_1, 2, 5); },
+                             "kmeans: k = 5 clusters requested for 4 samples");
+    vigil_test::same_failure(vigil::try_kmeans(table_4_1, 2, 0), [&] { return vigil::kmeans(table_4_1, 2, 0); }, "k = 0");
+    auto with_nan = table_4_1;
+    with_nan[5] = std::numeric_limits<double>::quiet_NaN();
+    vigil_test::same_failure(vigil::try_kmeans(with_nan, 2, 2), [&] { return vigil::kmeans(with_nan, 2, 2); },
+                             "kmeans: value 1 of sample 2 is not finite");
+    vigil::kmeans_options o;
+    o.max_iterations = 0;
+    const std::vector<double> centres{1, 1, 5, 7};
+    vigil_test::same_failure(vigil::try_kmeans(table_4_1, 2, std::span<const double>(centres), o),
+                             [&] { return vigil::kmeans(table_4_1, 2, std::span<const double>(centres), o); },
+                             "max_iterations = 0");
+    // Valid data: the plain form's clustering.
+    const auto tried = vigil::try_kmeans(table_4_1, 2, std::span<const double>(centres));
+    REQUIRE(tried);
+    const auto plain = vigil::kmeans(table_4_1, 2, std::span<const double>(centres));
+    CHECK(tried->labels == plain.labels);
+    CHECK(tried->centres == plain.centres);
 }
 
 TEST_CASE("k-means: duplicate items and k = n give documented results", "[learn][kmeans]") {

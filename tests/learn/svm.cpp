@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "error_forms.hpp"
 #include "test_data.hpp"
 #include "vigil/learn/hog.hpp"
 #include "vigil/learn/svm.hpp"
@@ -163,6 +164,28 @@ TEST_CASE("SVM: bad input gets a clear vigil::error", "[learn][svm]") {
     const vigil::linear_svm zero(std::vector<double>{0.0, 0.0}, 1.0);
     CHECK(zero.margin() == std::numeric_limits<double>::infinity());
     CHECK_THROWS_AS(zero.distance(std::span<const double>(x.data(), 2)), vigil::error);
+}
+
+TEST_CASE("SVM: try_train_linear_svm returns the errors train_linear_svm throws, and the same model", "[learn][svm]") {
+    const std::vector<double> x = {1, 2, 3, 4};
+    const std::vector<int> one_class{1, 1};
+    vigil_test::same_failure(vigil::try_train_linear_svm(x, 2, one_class), [&] { return vigil::train_linear_svm(x, 2, one_class); },
+                             "train_linear_svm: all labels are equal");
+    auto bad = x;
+    bad[3] = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<int> labels{1, -1};
+    vigil_test::same_failure(vigil::try_train_linear_svm(bad, 2, labels), [&] { return vigil::train_linear_svm(bad, 2, labels); },
+                             "train_linear_svm: feature 1 of sample 1 is not finite");
+    vigil::svm_options o;
+    o.max_passes = 0;
+    vigil_test::same_failure(vigil::try_train_linear_svm(x, 2, labels, o), [&] { return vigil::train_linear_svm(x, 2, labels, o); },
+                             "max_passes");
+    const auto tried = vigil::try_train_linear_svm(x, 2, labels);
+    REQUIRE(tried);
+    const auto plain = vigil::train_linear_svm(x, 2, labels);
+    CHECK(tried->weights()[0] == plain.weights()[0]);
+    CHECK(tried->weights()[1] == plain.weights()[1]);
+    CHECK(tried->bias() == plain.bias());
 }
 
 #if VIGIL_HAVE_OPENCV

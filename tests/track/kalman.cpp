@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 #include <random>
 #include <vigil/track/kalman.hpp>
 
@@ -141,4 +142,37 @@ TEST_CASE("kalman_filter: bad input leaves the state unchanged") {
     f.measurement_noise = {};
     CHECK_THROWS_WITH(f.update({{1.0}}), Catch::Contains("innovation covariance"));
     CHECK(f.state[0] == 3.0);
+}
+
+TEST_CASE("kalman_filter: try_update returns update's failures as results, state unchanged") {
+    kalman_filter<2, 1> f;
+    f.measurement = {{1.0, 0.0}};
+    f.state = {{3, 4}};
+    const auto nan = f.try_update({{std::nan("")}});
+    REQUIRE_FALSE(nan);
+    CHECK(std::string(nan.message()) == "kalman_filter::update: measurement is not finite");
+    CHECK_THROWS_WITH(f.update({{std::nan("")}}), nan.message());  // the same message thrown
+    CHECK(f.state[0] == 3.0);
+    f.covariance = {};
+    f.measurement_noise = {};
+    const auto zero = f.try_update({{1.0}});
+    REQUIRE_FALSE(zero);
+    CHECK(std::string(zero.message()) == "kalman_filter::update: innovation covariance is zero or not finite");
+    CHECK(f.state[0] == 3.0);
+    {  // two measured values, S = H P H^T + R = [1 1; 1 1]: singular with a non-zero scale
+        kalman_filter<2, 2> g;
+        g.measurement = decltype(g.measurement)::identity();
+        g.covariance = {{1, 1, 1, 1}};
+        g.measurement_noise = {};
+        g.state = {{3, 4}};
+        const auto singular = g.try_update({{1.0, 2.0}});
+        CHECK(std::string(singular.message()) == "kalman_filter::update: innovation covariance H P H^T + R is singular");
+        CHECK(g.state[0] == 3.0);
+    }
+    // A valid measurement: the same state as update() (P = I, R = 1: K = (1/2, 0), x = 3 + (5 - 3) / 2).
+    f.covariance = decltype(f.covariance)::identity();
+    f.measurement_noise = {{1.0}};
+    REQUIRE(f.try_update({{5.0}}));
+    CHECK(f.state[0] == 4.0);
+    CHECK(f.state[1] == 4.0);
 }

@@ -49,10 +49,18 @@ struct gmm_options {
 class gaussian_mixture {
 public:
     gaussian_mixture() = default;
-    /// Throws vigil::error for no components, inconsistent sizes, weights not summing to 1 (within 1e-9)
-    /// or outside [0, 1], or a covariance that is not symmetric positive definite.
+    /// Fails (vigil::error) for no components, inconsistent sizes, weights not summing to 1 (within
+    /// 1e-9) or outside [0, 1], or a covariance that is not symmetric positive definite; try_make
+    /// returns that error instead.
     explicit gaussian_mixture(std::vector<gaussian_component> components) : components_(std::move(components)) {
         prepare();
+    }
+    /// The mixture, or the error the constructor would fail with.
+    [[nodiscard]] static result<gaussian_mixture> try_make(std::vector<gaussian_component> components) {
+        gaussian_mixture g;
+        g.components_ = std::move(components);
+        if (auto ok = g.try_prepare(); !ok) return ok.error();
+        return g;
     }
 
     [[nodiscard]] const std::vector<gaussian_component>& components() const noexcept { return components_; }
@@ -152,11 +160,13 @@ public:
         }
     }
 
-    /// Recomputes the Cholesky factors after the components were changed; throws as the constructor.
-    void prepare() {
-        if (components_.empty()) fail("gaussian_mixture: no components");
+    /// Recomputes the Cholesky factors after the components were changed; fails as the constructor.
+    void prepare() { try_prepare().value(); }
+    /// prepare() that returns its error.
+    result<void> try_prepare() {
+        if (components_.empty()) return error("gaussian_mixture: no components");
         const Eigen::Index d = components_.front().mean.size();
-        if (d == 0) fail("gaussian_mixture: dimension 0");
+        if (d == 0) return error("gaussian_mixture: dimension 0");
         double total = 0;
         factors_.clear();
         log_det_.clear();
@@ -164,21 +174,23 @@ public:
             const auto& c = components_[k];
             const std::string name = "gaussian_mixture: component " + std::to_string(k);
             if (c.mean.size() != d || c.covariance.rows() != d || c.covariance.cols() != d)
-                fail(name + " has sizes inconsistent with dimension " + std::to_string(d));
-            if (!(c.weight >= 0 && c.weight <= 1)) fail(name + ": weight outside [0, 1] (Eq. 4.35)");
-            if (!c.mean.allFinite() || !c.covariance.allFinite()) fail(name + ": mean or covariance not finite");
+                return error(name + " has sizes inconsistent with dimension " + std::to_string(d));
+            if (!(c.weight >= 0 && c.weight <= 1)) return error(name + ": weight outside [0, 1] (Eq. 4.35)");
+            if (!c.mean.allFinite() || !c.covariance.allFinite()) return error(name + ": mean or covariance not finite");
             if (!c.covariance.isApprox(c.covariance.transpose(), 1e-9))
-                fail(name + ": covariance is not symmetric");
+                return error(name + ": covariance is not symmetric");
             total += c.weight;
             Eigen::LLT<Eigen::MatrixXd> llt(c.covariance);
             if (llt.info() != Eigen::Success || !(llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0))
-                fail(name + ": covariance is singular or not positive definite (raise gmm_options::regularisation)");
+                return error(name + ": covariance is singular or not positive definite (raise gmm_options::regularisation)");
             double log_det = 0;
             for (Eigen::Index i = 0; i < d; ++i) log_det += 2 * std::log(llt.matrixL().toDenseMatrix()(i, i));
             factors_.push_back(std::move(llt));
             log_det_.push_back(log_det);
         }
-        if (std::abs(total - 1) > 1e-9) fail("gaussian_mixture: weights sum to " + std::to_string(total) + ", not 1 (Eq. 4.35)");
+        if (std::abs(total - 1) > 1e-9)
+            return error("gaussian_mixture: weights sum to " + std::to_string(total) + ", not 1 (Eq. 4.35)");
+        return {};
     }
 
 private:
@@ -188,31 +200,32 @@ private:
 };
 
 namespace detail {
-inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
+inline result<void> gmm_check(const Eigen::MatrixXd& samples, const char* what) {
     if (samples.rows() == 0 || samples.cols() == 0)
-        fail(std::string(what) + ": no samples (empty data, " + std::to_string(samples.rows()) + "x" +
-             std::to_string(samples.cols()) + ")");
+        return error(std::string(what) + ": no samples (empty data, " + std::to_string(samples.rows()) + "x" +
+                     std::to_string(samples.cols()) + ")");
     for (Eigen::Index n = 0; n < samples.rows(); ++n)
         for (Eigen::Index j = 0; j < samples.cols(); ++j)
             if (!std::isfinite(samples(n, j)))
-                fail(std::string(what) + ": value " + std::to_string(j) + " of sample " + std::to_string(n) +
-                     " is not finite (NaN or infinity)");
+                return error(std::string(what) + ": value " + std::to_string(j) + " of sample " + std::to_string(n) +
+                             " is not finite (NaN or infinity)");
+    return {};
 }
 }  // namespace detail
 
 /// EM (Steps 2-4 of Sect. 4.3.2) from the given initial mixture, on the rows of `samples` (N x D).
 /// A component whose responsibilities all vanish (N_k = 0) keeps its mean and covariance and gets
-/// weight 0. Throws vigil::error for empty or non-finite data, a dimension mismatch, bad options,
-/// or a covariance that becomes singular when options.regularisation = 0.
-[[nodiscard]] inline gaussian_mixture fit_gmm(const Eigen::MatrixXd& samples, gaussian_mixture start,
-                                              const gmm_options& options = {}) {
-    detail::gmm_check(samples, "fit_gmm");
+/// weight 0. The fitted mixture, or the error for empty or non-finite data, a dimension mismatch,
+/// bad options, or a covariance that becomes singular when options.regularisation = 0.
+[[nodiscard]] inline result<gaussian_mixture> try_fit_gmm(const Eigen::MatrixXd& samples, gaussian_mixture start,
+                                                          const gmm_options& options = {}) {
+    if (auto ok = detail::gmm_check(samples, "fit_gmm"); !ok) return ok.error();
     if (samples.cols() != start.dimension())
-        fail("fit_gmm: samples have " + std::to_string(samples.cols()) + " columns, the initial mixture " +
-             std::to_string(start.dimension()));
-    if (options.max_iterations < 1) fail("fit_gmm: max_iterations must be at least 1");
+        return error("fit_gmm: samples have " + std::to_string(samples.cols()) + " columns, the initial mixture " +
+                     std::to_string(start.dimension()));
+    if (options.max_iterations < 1) return error("fit_gmm: max_iterations must be at least 1");
     if (!(options.tolerance >= 0) || !(options.regularisation >= 0))
-        fail("fit_gmm: tolerance and regularisation must be >= 0");
+        return error("fit_gmm: tolerance and regularisation must be >= 0");
     const Eigen::Index N = samples.rows(), D = samples.cols();
     const auto K = static_cast<Eigen::Index>(start.size());
     gaussian_mixture g = std::move(start);
@@ -252,7 +265,9 @@ inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
         for (const auto& c : next) total += c.weight;
         for (auto& c : next) c.weight /= total;  // exact sum 1 despite rounding
         const auto log_likelihoods = std::move(g.log_likelihoods);
-        g = gaussian_mixture(next);  // throws for a singular covariance
+        auto made = gaussian_mixture::try_make(next);  // fails for a singular covariance
+        if (!made) return made.error();
+        g = std::move(*made);
         g.log_likelihoods = log_likelihoods;
         g.iterations = it;
         const double updated = e_step();  // Step 4, Eq. 4.54
@@ -267,20 +282,28 @@ inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
     return g;
 }
 
-/// Step 1 by k-means, then EM: a K-component mixture for the rows of `samples` (N x D).
-/// Throws vigil::error for K < 1, K > N, and as the other overload.
-[[nodiscard]] inline gaussian_mixture fit_gmm(const Eigen::MatrixXd& samples, std::size_t K,
+/// try_fit_gmm's mixture; fails with its error.
+[[nodiscard]] inline gaussian_mixture fit_gmm(const Eigen::MatrixXd& samples, gaussian_mixture start,
                                               const gmm_options& options = {}) {
-    detail::gmm_check(samples, "fit_gmm");
+    return try_fit_gmm(samples, std::move(start), options).value();
+}
+
+/// Step 1 by k-means, then EM: a K-component mixture for the rows of `samples` (N x D), or the
+/// error for K < 1, K > N, and as the other overload.
+[[nodiscard]] inline result<gaussian_mixture> try_fit_gmm(const Eigen::MatrixXd& samples, std::size_t K,
+                                                          const gmm_options& options = {}) {
+    if (auto ok = detail::gmm_check(samples, "fit_gmm"); !ok) return ok.error();
     const Eigen::Index N = samples.rows(), D = samples.cols();
-    if (K == 0) fail("fit_gmm: K = 0 components requested, expected at least 1");
+    if (K == 0) return error("fit_gmm: K = 0 components requested, expected at least 1");
     if (K > static_cast<std::size_t>(N))
-        fail("fit_gmm: K = " + std::to_string(K) + " components requested for " + std::to_string(N) +
-             " samples; K must be at most the number of samples");
+        return error("fit_gmm: K = " + std::to_string(K) + " components requested for " + std::to_string(N) +
+                     " samples; K must be at most the number of samples");
     std::vector<double> rows(static_cast<std::size_t>(N * D));
     for (Eigen::Index n = 0; n < N; ++n)
         for (Eigen::Index j = 0; j < D; ++j) rows[static_cast<std::size_t>(n * D + j)] = samples(n, j);
-    const kmeans_result km = kmeans(rows, static_cast<std::size_t>(D), K, options.initialisation);
+    const auto clusters = try_kmeans(rows, static_cast<std::size_t>(D), K, options.initialisation);
+    if (!clusters) return clusters.error();  // bad k-means options
+    const kmeans_result& km = *clusters;
     std::vector<gaussian_component> start(K);
     std::vector<double> counts(K, 0.0);
     for (std::size_t k = 0; k < K; ++k) {
@@ -308,7 +331,14 @@ inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
         if (counts[k] < 2) start[k].covariance = all;
         start[k].covariance += options.regularisation * Eigen::MatrixXd::Identity(D, D);
     }
-    return fit_gmm(samples, gaussian_mixture(std::move(start)), options);
+    auto mixture = gaussian_mixture::try_make(std::move(start));
+    if (!mixture) return mixture.error();
+    return try_fit_gmm(samples, std::move(*mixture), options);
+}
+
+/// try_fit_gmm's mixture; fails with its error.
+[[nodiscard]] inline gaussian_mixture fit_gmm(const Eigen::MatrixXd& samples, std::size_t K, const gmm_options& options = {}) {
+    return try_fit_gmm(samples, K, options).value();
 }
 
 }  // namespace vigil::inline VIGIL_ABI

@@ -53,17 +53,30 @@ struct kmeans_result {
 
 namespace detail {
 
-inline std::size_t kmeans_check(std::span<const double> samples, std::size_t dimension, const char* what) {
-    if (dimension == 0) fail(std::string(what) + ": dimension 0, expected at least 1 value per sample");
-    if (samples.empty()) fail(std::string(what) + ": no samples (empty data)");
+/// The number of samples of `dimension` values in `samples`, or the error for data that is not
+/// a non-empty whole number of finite samples.
+inline result<std::size_t> kmeans_count(std::span<const double> samples, std::size_t dimension, const char* what) {
+    if (dimension == 0) return error(std::string(what) + ": dimension 0, expected at least 1 value per sample");
+    if (samples.empty()) return error(std::string(what) + ": no samples (empty data)");
     if (samples.size() % dimension != 0)
-        fail(std::string(what) + ": " + std::to_string(samples.size()) + " values are not a multiple of the dimension " +
-             std::to_string(dimension));
+        return error(std::string(what) + ": " + std::to_string(samples.size()) +
+                     " values are not a multiple of the dimension " + std::to_string(dimension));
     for (std::size_t i = 0; i < samples.size(); ++i)
         if (!std::isfinite(samples[i]))
-            fail(std::string(what) + ": value " + std::to_string(i % dimension) + " of sample " +
-                 std::to_string(i / dimension) + " is not finite (NaN or infinity)");
+            return error(std::string(what) + ": value " + std::to_string(i % dimension) + " of sample " +
+                         std::to_string(i / dimension) + " is not finite (NaN or infinity)");
     return samples.size() / dimension;
+}
+inline std::size_t kmeans_check(std::span<const double> samples, std::size_t dimension, const char* what) {
+    return kmeans_count(samples, dimension, what).value();
+}
+/// k clusters for n samples: 1 <= k <= n, else the error.
+inline result<void> kmeans_cluster_count(std::size_t k, std::size_t n) {
+    if (k == 0) return error("kmeans: k = 0 clusters requested, expected at least 1");
+    if (k > n)
+        return error("kmeans: k = " + std::to_string(k) + " clusters requested for " + std::to_string(n) +
+                     " samples; k must be at most the number of samples");
+    return {};
 }
 
 inline double kmeans_squared_distance(const double* a, const double* b, std::size_t dimension) noexcept {
@@ -154,10 +167,7 @@ inline double kmeans_squared_distance(const double* a, const double* b, std::siz
                                                                      std::size_t dimension, std::size_t k,
                                                                      kmeans_init init, std::uint64_t seed) {
     const std::size_t n = detail::kmeans_check(samples, dimension, "kmeans");
-    if (k == 0) fail("kmeans: k = 0 clusters requested, expected at least 1");
-    if (k > n)
-        fail("kmeans: k = " + std::to_string(k) + " clusters requested for " + std::to_string(n) +
-             " samples; k must be at most the number of samples");
+    detail::kmeans_cluster_count(k, n).value();
     detail::learn_random random(seed);
     std::vector<std::size_t> chosen;
     chosen.reserve(k);
@@ -210,17 +220,21 @@ inline double kmeans_squared_distance(const double* a, const double* b, std::siz
 
 /// Steps 2-4 from the given initial means (k = initial_centres.size() / dimension).
 /// Stops when an assignment step changes no label (the book's G_t = G_{t-1}), when no mean moves
-/// farther than options.tolerance, or after options.max_iterations assignment steps.
-[[nodiscard]] inline kmeans_result kmeans(std::span<const double> samples, std::size_t dimension,
-                                          std::span<const double> initial_centres, const kmeans_options& options = {}) {
-    const std::size_t n = detail::kmeans_check(samples, dimension, "kmeans");
-    const std::size_t k = detail::kmeans_check(initial_centres, dimension, "kmeans (initial centres)");
-    if (k > n)
-        fail("kmeans: k = " + std::to_string(k) + " clusters requested for " + std::to_string(n) +
-             " samples; k must be at most the number of samples");
+/// farther than options.tolerance, or after options.max_iterations assignment steps. The
+/// clustering, or the error for data or centres that are empty, ragged or not finite, more
+/// centres than samples, or bad options.
+[[nodiscard]] inline result<kmeans_result> try_kmeans(std::span<const double> samples, std::size_t dimension,
+                                                      std::span<const double> initial_centres,
+                                                      const kmeans_options& options = {}) {
+    const auto n = detail::kmeans_count(samples, dimension, "kmeans");
+    if (!n) return n.error();
+    const auto centre_count = detail::kmeans_count(initial_centres, dimension, "kmeans (initial centres)");
+    if (!centre_count) return centre_count.error();
+    const std::size_t k = *centre_count;
+    if (auto ok = detail::kmeans_cluster_count(k, *n); !ok) return ok.error();
     if (options.max_iterations < 1)
-        fail("kmeans: max_iterations = " + std::to_string(options.max_iterations) + ", expected at least 1");
-    if (!(options.tolerance >= 0)) fail("kmeans: tolerance must be >= 0");
+        return error("kmeans: max_iterations = " + std::to_string(options.max_iterations) + ", expected at least 1");
+    if (!(options.tolerance >= 0)) return error("kmeans: tolerance must be >= 0");
 
     kmeans_result r;
     r.dimension = dimension;
@@ -248,16 +262,31 @@ inline double kmeans_squared_distance(const double* a, const double* b, std::siz
     return r;
 }
 
-/// k-means with Step 1 by options.init and options.seed.
-[[nodiscard]] inline kmeans_result kmeans(std::span<const double> samples, std::size_t dimension, std::size_t k,
-                                          const kmeans_options& options = {}) {
+/// try_kmeans's clustering; fails with its error.
+[[nodiscard]] inline kmeans_result kmeans(std::span<const double> samples, std::size_t dimension,
+                                          std::span<const double> initial_centres, const kmeans_options& options = {}) {
+    return try_kmeans(samples, dimension, initial_centres, options).value();
+}
+
+/// k-means with Step 1 by options.init and options.seed; errors as the other try_kmeans.
+[[nodiscard]] inline result<kmeans_result> try_kmeans(std::span<const double> samples, std::size_t dimension,
+                                                      std::size_t k, const kmeans_options& options = {}) {
+    const auto n = detail::kmeans_count(samples, dimension, "kmeans");
+    if (!n) return n.error();
+    if (auto ok = detail::kmeans_cluster_count(k, *n); !ok) return ok.error();
     const std::vector<std::size_t> start = kmeans_initial_indices(samples, dimension, k, options.init, options.seed);
     std::vector<double> centres;
     centres.reserve(k * dimension);
     for (std::size_t i : start)
         centres.insert(centres.end(), samples.begin() + static_cast<std::ptrdiff_t>(i * dimension),
                        samples.begin() + static_cast<std::ptrdiff_t>((i + 1) * dimension));
-    return kmeans(samples, dimension, std::span<const double>(centres), options);
+    return try_kmeans(samples, dimension, std::span<const double>(centres), options);
+}
+
+/// try_kmeans's clustering; fails with its error.
+[[nodiscard]] inline kmeans_result kmeans(std::span<const double> samples, std::size_t dimension, std::size_t k,
+                                          const kmeans_options& options = {}) {
+    return try_kmeans(samples, dimension, k, options).value();
 }
 
 }  // namespace vigil::inline VIGIL_ABI

@@ -103,25 +103,32 @@ private:
 };
 
 namespace detail {
+/// The number of labelled samples, or the error for data that is not a non-empty whole number
+/// of finite samples with one +1/-1 label each.
 template <class T>
-std::size_t svm_check(std::span<const T> samples, std::size_t dimension, std::span<const int> labels, const char* what) {
-    if (dimension == 0) fail(std::string(what) + ": dimension 0, expected at least 1 feature");
-    if (samples.empty()) fail(std::string(what) + ": no samples (empty data)");
+result<std::size_t> svm_count(std::span<const T> samples, std::size_t dimension, std::span<const int> labels,
+                              const char* what) {
+    if (dimension == 0) return error(std::string(what) + ": dimension 0, expected at least 1 feature");
+    if (samples.empty()) return error(std::string(what) + ": no samples (empty data)");
     if (samples.size() % dimension != 0)
-        fail(std::string(what) + ": " + std::to_string(samples.size()) + " values are not a multiple of the dimension " +
-             std::to_string(dimension));
+        return error(std::string(what) + ": " + std::to_string(samples.size()) +
+                     " values are not a multiple of the dimension " + std::to_string(dimension));
     const std::size_t m = samples.size() / dimension;
     if (labels.size() != m)
-        fail(std::string(what) + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(m) + " samples");
+        return error(std::string(what) + ": " + std::to_string(labels.size()) + " labels for " + std::to_string(m) + " samples");
     for (std::size_t i = 0; i < m; ++i)
         if (labels[i] != 1 && labels[i] != -1)
-            fail(std::string(what) + ": label " + std::to_string(labels[i]) + " of sample " + std::to_string(i) +
-                 ", expected +1 or -1");
+            return error(std::string(what) + ": label " + std::to_string(labels[i]) + " of sample " + std::to_string(i) +
+                         ", expected +1 or -1");
     for (std::size_t i = 0; i < samples.size(); ++i)
         if (!std::isfinite(static_cast<double>(samples[i])))
-            fail(std::string(what) + ": feature " + std::to_string(i % dimension) + " of sample " +
-                 std::to_string(i / dimension) + " is not finite (NaN or infinity)");
+            return error(std::string(what) + ": feature " + std::to_string(i % dimension) + " of sample " +
+                         std::to_string(i / dimension) + " is not finite (NaN or infinity)");
     return m;
+}
+template <class T>
+std::size_t svm_check(std::span<const T> samples, std::size_t dimension, std::span<const int> labels, const char* what) {
+    return svm_count(samples, dimension, labels, what).value();
 }
 }  // namespace detail
 
@@ -138,22 +145,24 @@ template <std::floating_point T>
     return hinge / static_cast<double>(m) + lambda * n * n;
 }
 
-/// Trains on m samples (row-major, m x dimension) with labels +1 / -1. Throws vigil::error for
-/// empty data, a size mismatch, labels other than +-1, non-finite features, bad options, or
+/// Trains on m samples (row-major, m x dimension) with labels +1 / -1. The model, or the error
+/// for empty data, a size mismatch, labels other than +-1, non-finite features, bad options, or
 /// only one class present.
 template <std::floating_point T>
-[[nodiscard]] linear_svm train_linear_svm(std::span<const T> samples, std::size_t dimension, std::span<const int> labels,
-                                          const svm_options& options = {}) {
-    const std::size_t m = detail::svm_check(samples, dimension, labels, "train_linear_svm");
+[[nodiscard]] result<linear_svm> try_train_linear_svm(std::span<const T> samples, std::size_t dimension,
+                                                      std::span<const int> labels, const svm_options& options = {}) {
+    const auto count = detail::svm_count(samples, dimension, labels, "train_linear_svm");
+    if (!count) return count.error();
+    const std::size_t m = *count;
     if (!(options.lambda > 0) || !std::isfinite(options.lambda))
-        fail("train_linear_svm: lambda must be positive and finite");
+        return error("train_linear_svm: lambda must be positive and finite");
     if (!(options.bias_feature >= 0) || !std::isfinite(options.bias_feature))
-        fail("train_linear_svm: bias_feature must be >= 0");
-    if (!(options.tolerance > 0)) fail("train_linear_svm: tolerance must be positive");
-    if (options.max_passes < 1) fail("train_linear_svm: max_passes must be at least 1");
+        return error("train_linear_svm: bias_feature must be >= 0");
+    if (!(options.tolerance > 0)) return error("train_linear_svm: tolerance must be positive");
+    if (options.max_passes < 1) return error("train_linear_svm: max_passes must be at least 1");
     const bool has_pos = std::find(labels.begin(), labels.end(), 1) != labels.end();
     const bool has_neg = std::find(labels.begin(), labels.end(), -1) != labels.end();
-    if (!has_pos || !has_neg) fail("train_linear_svm: all labels are equal, both classes (+1 and -1) are needed");
+    if (!has_pos || !has_neg) return error("train_linear_svm: all labels are equal, both classes (+1 and -1) are needed");
 
     const double C = 1.0 / (2.0 * options.lambda * static_cast<double>(m));
     const double B = options.bias_feature;
@@ -250,6 +259,18 @@ template <std::floating_point T>
     return out;
 }
 
+/// try_train_linear_svm's model; fails with its error.
+template <std::floating_point T>
+[[nodiscard]] linear_svm train_linear_svm(std::span<const T> samples, std::size_t dimension, std::span<const int> labels,
+                                          const svm_options& options = {}) {
+    return try_train_linear_svm(samples, dimension, labels, options).value();
+}
+
+template <std::floating_point T>
+[[nodiscard]] result<linear_svm> try_train_linear_svm(const std::vector<T>& samples, std::size_t dimension,
+                                                      const std::vector<int>& labels, const svm_options& options = {}) {
+    return try_train_linear_svm(std::span<const T>(samples), dimension, std::span<const int>(labels), options);
+}
 template <std::floating_point T>
 [[nodiscard]] linear_svm train_linear_svm(const std::vector<T>& samples, std::size_t dimension,
                                           const std::vector<int>& labels, const svm_options& options = {}) {

@@ -9,7 +9,6 @@
 #include <limits>
 #include <utility>
 #include <cstddef>
-#include <string>
 
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
@@ -19,21 +18,23 @@ namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
 
-/// Solves S X = B for X by Gaussian elimination with partial pivoting (S is the M x M innovation
-/// covariance, B is M x C). Throws vigil::error when S is singular or not finite.
+/// Why solve() could not solve: the messages of kalman_filter::update's failures.
+enum class solve_failure { none, not_finite, singular };
+
+/// Solves S X = B for X in place of B by Gaussian elimination with partial pivoting (S is the
+/// M x M innovation covariance, B is M x C). Reports a zero, non-finite or singular S instead of
+/// dividing by it (B is then unspecified).
 template <class T, std::size_t M, std::size_t C>
-constexpr fixed_matrix<T, M, C> solve(fixed_matrix<T, M, M> s, fixed_matrix<T, M, C> b, const char* what) {
+constexpr solve_failure solve(fixed_matrix<T, M, M> s, fixed_matrix<T, M, C>& b) {
     T scale{};
     for (const T v : s.values) scale = std::max(scale, v < T{} ? -v : v);
-    if (!(scale > T{} && scale < std::numeric_limits<T>::infinity()))
-        fail(std::string(what) + ": innovation covariance is zero or not finite");
+    if (!(scale > T{} && scale < std::numeric_limits<T>::infinity())) return solve_failure::not_finite;
     for (std::size_t col = 0; col < M; ++col) {
         std::size_t pivot = col;
         for (std::size_t r = col + 1; r < M; ++r)
             if ((s(r, col) < T{} ? -s(r, col) : s(r, col)) > (s(pivot, col) < T{} ? -s(pivot, col) : s(pivot, col))) pivot = r;
         const T p = s(pivot, col);
-        if ((p < T{} ? -p : p) <= scale * std::numeric_limits<T>::epsilon() * T(M))
-            fail(std::string(what) + ": innovation covariance H P H^T + R is singular");
+        if ((p < T{} ? -p : p) <= scale * std::numeric_limits<T>::epsilon() * T(M)) return solve_failure::singular;
         if (pivot != col) {
             for (std::size_t c = 0; c < M; ++c) std::swap(s(col, c), s(pivot, c));
             for (std::size_t c = 0; c < C; ++c) std::swap(b(col, c), b(pivot, c));
@@ -48,7 +49,7 @@ constexpr fixed_matrix<T, M, C> solve(fixed_matrix<T, M, M> s, fixed_matrix<T, M
     }
     for (std::size_t r = 0; r < M; ++r)
         for (std::size_t c = 0; c < C; ++c) b(r, c) /= s(r, r);
-    return b;
+    return solve_failure::none;
 }
 
 template <class T, std::size_t R, std::size_t C>
@@ -102,19 +103,16 @@ public:
     /// Measurement update, Eq. 4.96-4.98: K = P- H^T (H P- H^T + R)^-1, x+ = x- + K (z - H x-),
     /// and the covariance in Joseph form P+ = (I - K H) P- (I - K H)^T + K R K^T, which equals
     /// Eq. 4.98's (I - K H) P- in exact arithmetic but stays symmetric positive definite in floating
-    /// point. Throws vigil::error (state unchanged) for a non-finite measurement or a singular
-    /// innovation covariance.
+    /// point. A non-finite measurement or a singular innovation covariance leaves the filter
+    /// unchanged and fails (vigil::error); try_update returns the same error instead.
     constexpr void update(const measurement_vector& z) {
-        if (!detail::all_finite(z)) fail("kalman_filter::update: measurement is not finite");
-        const fixed_matrix<T, Measurement, State> hp = measurement * covariance;
-        const measurement_covariance s = hp * transpose(measurement) + measurement_noise;
-        // K^T = S^-1 H P (S and P symmetric).
-        const gain_matrix k = transpose(detail::solve(s, hp, "kalman_filter::update"));
-        innovation_ = z - measurement * state;
-        state = state + k * innovation_;
-        const state_matrix i_kh = state_matrix::identity() - k * measurement;
-        covariance = symmetric(i_kh * covariance * transpose(i_kh) + k * measurement_noise * transpose(k));
-        gain_ = k;
+        if (const char* failure = update_or_failure(z)) fail(failure);
+    }
+    /// update() that returns its failure (a sensor's NaN, a singular S) as a result. Not constexpr
+    /// (vigil::error is not a literal type); update() is.
+    result<void> try_update(const measurement_vector& z) {
+        if (const char* failure = update_or_failure(z)) return error(failure);
+        return {};
     }
 
     /// The residual z - H x- of the last update (the "measurement innovation").
@@ -125,6 +123,26 @@ public:
     [[nodiscard]] constexpr measurement_vector predicted_measurement() const { return measurement * state; }
 
 private:
+    /// The update; nullptr, or the message of the failure (the filter then unchanged).
+    constexpr const char* update_or_failure(const measurement_vector& z) {
+        if (!detail::all_finite(z)) return "kalman_filter::update: measurement is not finite";
+        const fixed_matrix<T, Measurement, State> hp = measurement * covariance;
+        const measurement_covariance s = hp * transpose(measurement) + measurement_noise;
+        // K^T = S^-1 H P (S and P symmetric).
+        fixed_matrix<T, Measurement, State> kt = hp;
+        switch (detail::solve(s, kt)) {
+            case detail::solve_failure::not_finite: return "kalman_filter::update: innovation covariance is zero or not finite";
+            case detail::solve_failure::singular: return "kalman_filter::update: innovation covariance H P H^T + R is singular";
+            case detail::solve_failure::none: break;
+        }
+        const gain_matrix k = transpose(kt);
+        innovation_ = z - measurement * state;
+        state = state + k * innovation_;
+        const state_matrix i_kh = state_matrix::identity() - k * measurement;
+        covariance = symmetric(i_kh * covariance * transpose(i_kh) + k * measurement_noise * transpose(k));
+        gain_ = k;
+        return nullptr;
+    }
     constexpr void propagate_covariance() {
         covariance = symmetric(transition * covariance * transpose(transition) + process_noise);
     }
