@@ -22,8 +22,10 @@ target_compile_features(vigil INTERFACE cxx_std_20)
 target_sources(vigil INTERFACE FILE_SET HEADERS BASE_DIRS "${PROJECT_SOURCE_DIR}/include" FILES ${VIGIL_HEADERS})
 
 # Optional back ends, as separate targets so that nobody gets a dependency they did not ask for:
-#   vigil::eigen  the headers that do linear algebra (Kalman, PCA, EPnP, GMM, homography)
+#   vigil::eigen  the headers that include Eigen: geometry/epnp.hpp and learn/gmm.hpp today (the
+#                 Kalman filter and the small geometry use vigil's own fixed-size matrices)
 #   vigil::io     vigil/io/image_file.hpp, which compiles stb_image into the including program
+# find_package(vigil COMPONENTS eigen io) requires them (cmake/vigilConfig.cmake.in).
 include(cmake/vigil_backends.cmake)
 
 install(TARGETS vigil EXPORT vigilTargets FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -58,6 +58,11 @@ foreach(header IN LISTS VIGIL_HEADERS)
 endforeach()
 add_library(vigil_header_tests OBJECT ${VIGIL_HEADER_TUS})
 target_link_libraries(vigil_header_tests PRIVATE vigil_program)
+# The same translation units for an embedded code base: every public header compiles on its own
+# with exceptions and RTTI off (vigil/core/error.hpp's no-exceptions mode).
+add_library(vigil_header_tests_noexcept OBJECT ${VIGIL_HEADER_TUS})
+target_link_libraries(vigil_header_tests_noexcept PRIVATE vigil_program)
+target_compile_options(vigil_header_tests_noexcept PRIVATE -fno-exceptions -fno-rtti)
 
 # Compile-fail tests: each file in tests/compile_fail/ must NOT compile (a misuse the type system
 # rejects). CTest builds it and expects the build to fail.
