@@ -16,6 +16,7 @@
 #include <vigil/haar/detect.hpp>
 #include <vigil/haar/load.hpp>
 
+#include "error_forms.hpp"
 #include "test_data.hpp"
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/core/utility.hpp>
@@ -179,6 +180,37 @@ TEST_CASE("validate: tree branches that would loop or overflow") {
         c.nodes[1].right = std::numeric_limits<int>::min();
         CHECK_THROWS_WITH(validate(c, "min"), Contains("leaf 2147483648 outside the tree"));
     }
+}
+
+TEST_CASE("vgc: try_decode_cascade returns what decode_cascade throws, for every truncation and byte value") {
+    const std::vector<std::uint8_t> good(tiny_bytes.begin(), tiny_bytes.end());
+    for (std::size_t n = 0; n < good.size(); ++n) {
+        const auto cut = std::span<const std::uint8_t>(good).first(n);
+        vigil_test::same_failure(try_decode_cascade(cut, "cut.vgc"), [&] { return decode_cascade(cut, "cut.vgc"); }, "cut.vgc: ");
+    }
+    int errors = 0, valid = 0;
+    for (std::size_t i = 0; i + 4 < good.size(); ++i)
+        for (int v = 0; v < 256; ++v) {
+            auto b = good;
+            b[i] = static_cast<std::uint8_t>(v);
+            b = with_crc(b);
+            const auto tried = try_decode_cascade(b, "patched.vgc");
+            if (!tried) {
+                ++errors;
+                vigil_test::same_failure(tried, [&] { return decode_cascade(b, "patched.vgc"); }, "patched.vgc: ");
+            } else {
+                ++valid;
+                CHECK(*tried == decode_cascade(b, "patched.vgc"));
+            }
+        }
+    CHECK(errors > 0);
+    CHECK(valid > 0);
+    cascade too_wide = decode_cascade(good, "tiny.vgc");
+    too_wide.window.width = 70000;
+    too_wide.haar_features.clear();  // invalid already: try_encode_cascade reports validate's error
+    vigil_test::same_failure(try_encode_cascade(too_wide), [&] { return encode_cascade(too_wide); }, "encode_cascade: ");
+    vigil_test::same_failure(try_load_cascade_binary("/nonexistent/c.vgc"), [] { return load_cascade_binary("/nonexistent/c.vgc"); },
+                             "load_cascade_binary: cannot open '/nonexistent/c.vgc': no such file");
 }
 
 TEST_CASE("vgc: damaged files give vigil::error naming the offset") {

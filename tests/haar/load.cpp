@@ -7,6 +7,7 @@
 #include <string>
 #include <vigil/haar/load.hpp>
 
+#include "error_forms.hpp"
 #include "test_data.hpp"
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/core/persistence.hpp>
@@ -171,6 +172,31 @@ TEST_CASE("load: malformed input names the element and the line") {
                           Contains("neither an opencv-cascade-classifier"));
         CHECK_THROWS_WITH(parse_cascade("<html></html>", "n.xml"), Contains("expected <opencv_storage>"));
         CHECK_THROWS_WITH(load_cascade("/nonexistent/cascade.xml"), Contains("load_cascade: cannot open '/nonexistent/cascade.xml': no such file"));
+    }
+}
+
+TEST_CASE("load: try_parse_cascade and try_load_cascade return what parse_cascade and load_cascade throw") {
+    const std::pair<std::string, std::string> bad[] = {
+        {tiny_new.substr(0, tiny_new.size() / 2), "truncated"},
+        {"", "no root"},
+        {replaced(tiny_new, "</stageNum>", "</stageNumber>"), "t.xml:9: </stageNumber> closes <stageNum>"},
+        {replaced(tiny_new, "<stageThreshold>0.125</stageThreshold>", ""), "missing <stageThreshold>"},
+        {replaced(tiny_new, "0 -1 1 2.5e-01", "0 -1 7 2.5e-01"), "feature index 7 is out of range"},
+        {replaced(tiny_new, "2.5e-01", "abc"), "t.xml:15: <internalNodes>: 'abc' is not a number"},
+        {replaced(tiny_new, "-1.25 0.75", "-1.25"), "expected 2 leaf values"},
+        {replaced(tiny_old, "<right_val>0.75</right_val>", ""), "missing <right_val> or <right_node>"},
+        {"<html></html>", "expected <opencv_storage>"},
+    };
+    for (const auto& [text, expected] : bad) {
+        INFO(expected);
+        vigil_test::same_failure(try_parse_cascade(text, "t.xml"), [&] { return parse_cascade(text, "t.xml"); }, expected);
+    }
+    vigil_test::same_failure(try_load_cascade("/nonexistent/cascade.xml"), [] { return load_cascade("/nonexistent/cascade.xml"); },
+                             "load_cascade: cannot open '/nonexistent/cascade.xml': no such file");
+    for (const std::string& good : {tiny_new, tiny_old}) {
+        const auto tried = try_parse_cascade(good, "t.xml");
+        REQUIRE(tried);
+        CHECK(*tried == parse_cascade(good, "t.xml"));
     }
 }
 

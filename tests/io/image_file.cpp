@@ -6,6 +6,7 @@
 #include <random>
 #include <vigil/io/image_file.hpp>
 
+#include "error_forms.hpp"
 #include "test_data.hpp"
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/imgcodecs.hpp>
@@ -67,6 +68,25 @@ TEST_CASE("image_file: missing, empty and corrupt files name the file") {
     CHECK_THROWS_AS(write_png(dir / "vigil_none.png", image_view<const gray8>()), vigil::error);
     std::filesystem::remove(empty);
     std::filesystem::remove(junk);
+}
+
+TEST_CASE("image_file: the try_ forms return what the plain forms throw") {
+    vigil_test::same_failure(try_read_rgb("/nonexistent/vigil.png"), [] { return read_rgb("/nonexistent/vigil.png"); },
+                             "read_rgb: cannot open '/nonexistent/vigil.png': no such file");
+    const std::string junk = "\x89PNG\r\n\x1a\n truncated";
+    vigil_test::same_failure(try_decode_gray(bytes_of(junk), "junk.png"), [&] { return decode_gray(bytes_of(junk), "junk.png"); },
+                             "decode_image: junk.png is not a decodable");
+    const std::string huge = "P5\n100000 100000\n255\n";
+    vigil_test::same_failure(try_decode_rgb(bytes_of(huge), "huge.pgm"), [&] { return decode_rgb(bytes_of(huge), "huge.pgm"); },
+                             "more than the limit");
+    image<gray8> g(2, 2);
+    vigil_test::same_failure(try_write_png("/nonexistent/dir/out.png", g.cview()),
+                             [&] { write_png("/nonexistent/dir/out.png", g.cview()); return 0; }, "write_png: cannot write");
+    const std::string pgm = std::string("P5\n2 1\n255\n") + char(7) + char(200);
+    const auto tried = try_decode_gray(bytes_of(pgm), "two.pgm");
+    REQUIRE(tried);
+    CHECK(tried->cview()(0, 0) == 7);
+    CHECK(tried->cview()(1, 0) == 200);
 }
 
 TEST_CASE("image_file: a header that declares too many pixels is rejected before decoding") {

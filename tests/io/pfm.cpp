@@ -8,6 +8,7 @@
 #include <string>
 #include <vigil/io/pfm.hpp>
 
+#include "error_forms.hpp"
 #include "test_data.hpp"
 
 using namespace vigil;
@@ -95,6 +96,25 @@ TEST_CASE("pfm: malformed files give vigil::error") {
         CHECK(std::string(e.what()).find("disp.pfm") != std::string::npos);
         CHECK(std::string(e.what()).find("8 data bytes") != std::string::npos);
     }
+}
+
+TEST_CASE("pfm: try_parse_pfm and try_read_pfm return what parse_pfm and read_pfm throw") {
+    const std::pair<std::string, const char*> bad[] = {
+        {"", "read_pfm: disp.pfm: expected the magic 'Pf'"},
+        {"PF\n1 1\n-1\n", "colour PFM ('PF') is not supported"},
+        {"Pf\nx 1\n-1\n", "expected the width as a decimal integer, got 'x'"},
+        {"Pf\n1 1\n0\n", "expected a finite, non-zero scale, got '0'"},
+        {"Pf\n2 1\n-1\n", "expected 8 data bytes for 2x1 floats, got 0"},
+    };
+    for (const auto& [text, expected] : bad) {
+        INFO(text);
+        vigil_test::same_failure(try_parse_pfm(text, "disp.pfm"), [&] { return parse_pfm(text, "disp.pfm"); }, expected);
+    }
+    vigil_test::same_failure(try_read_pfm("/nonexistent/file.pfm"), [] { return read_pfm("/nonexistent/file.pfm"); },
+                             "read_pfm: cannot open '/nonexistent/file.pfm': no such file");
+    const auto one = try_parse_pfm("Pf\n1 1\n-1\n" + little(1));
+    REQUIRE(one);
+    CHECK(one->cview()(0, 0) == parse_pfm("Pf\n1 1\n-1\n" + little(1)).cview()(0, 0));
 }
 
 TEST_CASE("pfm: the Middlebury motorcycle ground truth") {
