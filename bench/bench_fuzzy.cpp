@@ -1,20 +1,23 @@
-// Speed of vigil's fuzzy engines against fuzzylite 6, same rule base, same inputs, one process:
-// the 45-rule engine of Sect. 8.6 and the 63-rule 8-input engine, centroid at resolution 100 and
-// 1000. vigil's compile-time engine (static_engine) and its run-time engine loaded from the FLL
-// text are each timed against fuzzylite's fl::Engine loaded from the same text; outputs are
-// compared (max |difference|). The three are run interleaved 15 times; the ratio of the median
-// times and the median of the per-run ratios are printed.
+// Speed of vigil's fuzzy engines against fuzzylite 6, same rule base, same inputs, one process
+// (bench/harness.hpp): the 45-rule 3-input engine of Sect. 8.6 and the 63-rule 8-input engine,
+// centroid at resolution 100 and 1000. vigil's compile-time engine (static_engine) and its run-time
+// engine loaded from the FLL text are each timed against fuzzylite's fl::Engine loaded from the
+// same text; a unit is 1000 evaluations; outputs are compared (max |difference|).
+//
+//   bench_fuzzy [harness options: --batches N --batch-seconds S --case TEXT --fresh]
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 #include <vigil/fusion/fuzzy/collision_risk.hpp>
 #include <vigil/fusion/fuzzy/fll.hpp>
 #include <vigil/fusion/fuzzy/to_engine.hpp>
+
+#include "harness.hpp"
 
 #if VIGIL_HAVE_FUZZYLITE
 #include <fl/Headers.h>
@@ -25,84 +28,68 @@ namespace cr = vigil::fuzzy::collision_risk;
 
 namespace {
 
-template <class F>
-double seconds(F&& f) {
-    const auto start = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
-constexpr int repetitions = 15;  // interleaved: peer, static, runtime, peer, ... (fair under load)
-
+/// The state of one case: the three engines and their outputs, kept alive while the harness runs.
 template <std::size_t N, class StaticEngine>
-void run(const char* label, const StaticEngine& static_engine, const std::vector<std::array<double, N>>& inputs,
-         bool singletons) {
-    const auto runtime = fz::to_engine(static_engine, label);
-    const std::string fll = fz::to_fll(runtime, singletons);
-    const fz::runtime_engine loaded(fz::parse_fll(fll, label));  // the run-time engine as a user loads it
-    const int resolution = runtime.outputs[0].settings.defuzzification.resolution;
-    const std::size_t n = inputs.size();
-    std::vector<double> out_static(n), out_runtime(n), out_peer(n);
-
-    auto run_static = [&] {
-        for (std::size_t i = 0; i < n; ++i) out_static[i] = static_engine.evaluate(inputs[i])[0];
-    };
+struct fuzzy_case {
+    StaticEngine static_engine;
+    std::vector<std::array<double, N>> inputs;
+    std::string fll;
+    fz::runtime_engine loaded;
     fz::runtime_engine::workspace ws;
-    auto run_runtime = [&] {
-        std::array<double, 1> v{};
-        for (std::size_t i = 0; i < n; ++i) {
-            v[0] = std::nan("");
-            loaded.evaluate(inputs[i], v, ws);
-            out_runtime[i] = v[0];
-        }
-    };
+    std::vector<double> out_static, out_runtime, out_peer;
 #if VIGIL_HAVE_FUZZYLITE
-    std::unique_ptr<fl::Engine> peer(fl::FllImporter().fromString(fll));
-    std::vector<fl::InputVariable*> in_vars;
-    for (std::size_t k = 0; k < N; ++k) in_vars.push_back(peer->getInputVariable(k));
-    fl::OutputVariable* out_var = peer->getOutputVariable(0);
-    auto run_peer = [&] {
-        for (std::size_t i = 0; i < n; ++i) {
-            for (std::size_t k = 0; k < N; ++k) in_vars[k]->setValue(inputs[i][k]);
-            peer->process();
-            out_peer[i] = out_var->getValue();
-        }
-    };
-    std::vector<double> tp, ts, tr, ratio_s, ratio_r;
-    for (int r = 0; r < repetitions; ++r) {
-        tp.push_back(seconds(run_peer));
-        ts.push_back(seconds(run_static));
-        tr.push_back(seconds(run_runtime));
-        ratio_s.push_back(tp.back() / ts.back());
-        ratio_r.push_back(tp.back() / tr.back());
-    }
-    const double t_peer = median(tp), t_static = median(ts), t_runtime = median(tr);
-    double diff_static = 0, diff_runtime = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        diff_static = std::max(diff_static, std::abs(out_static[i] - out_peer[i]));
-        diff_runtime = std::max(diff_runtime, std::abs(out_runtime[i] - out_peer[i]));
-    }
-    std::printf("%-19s res %4d  %zu evals  fuzzylite %7.2f us | static %6.3f us, x%5.1f (median of per-run "
-                "ratios x%5.1f), max diff %.0e | runtime %6.3f us, x%5.1f (x%5.1f), max diff %.0e\n",
-                label, resolution, n, 1e6 * t_peer / n, 1e6 * t_static / n, t_peer / t_static, median(ratio_s),
-                diff_static, 1e6 * t_runtime / n, t_peer / t_runtime, median(ratio_r), diff_runtime);
-#else
-    std::vector<double> ts, tr;
-    for (int r = 0; r < repetitions; ++r) {
-        ts.push_back(seconds(run_static));
-        tr.push_back(seconds(run_runtime));
-    }
-    std::printf("%-19s res %4d  static %7.3f us  runtime %7.3f us  (fuzzylite not installed)\n", label, resolution,
-                1e6 * median(ts) / n, 1e6 * median(tr) / n);
+    std::unique_ptr<fl::Engine> peer;
 #endif
-}
+
+    fuzzy_case(const StaticEngine& e, std::vector<std::array<double, N>> in, bool singletons, const char* label)
+        : static_engine(e), inputs(std::move(in)), fll(fz::to_fll(fz::to_engine(e, label), singletons)),
+          loaded(fz::parse_fll(fll, label)), out_static(inputs.size()), out_runtime(inputs.size()), out_peer(inputs.size()) {
+#if VIGIL_HAVE_FUZZYLITE
+        peer.reset(fl::FllImporter().fromString(fll));
+#endif
+    }
+
+    vigil_bench::bench_case make() {
+        vigil_bench::bench_case c;
+#if VIGIL_HAVE_FUZZYLITE
+        c.peer = {"fuzzylite", [this] {
+                      for (std::size_t i = 0; i < inputs.size(); ++i) {
+                          for (std::size_t k = 0; k < N; ++k) peer->getInputVariable(k)->setValue(inputs[i][k]);
+                          peer->process();
+                          out_peer[i] = peer->getOutputVariable(0)->getValue();
+                      }
+                  }};
+#endif
+        c.ours.push_back({"static engine", [this] {
+                              for (std::size_t i = 0; i < inputs.size(); ++i) out_static[i] = static_engine.evaluate(inputs[i])[0];
+                          }});
+        c.ours.push_back({"runtime engine", [this] {
+                              std::array<double, 1> v{};
+                              for (std::size_t i = 0; i < inputs.size(); ++i) {
+                                  loaded.evaluate(inputs[i], v, ws);
+                                  out_runtime[i] = v[0];
+                              }
+                          }});
+#if VIGIL_HAVE_FUZZYLITE
+        c.outputs = [this] {
+            double diff = 0;
+            for (std::size_t i = 0; i < inputs.size(); ++i)
+                diff = std::max({diff, std::abs(out_static[i] - out_peer[i]), std::abs(out_runtime[i] - out_peer[i])});
+            char text[64];
+            std::snprintf(text, sizeof text, "%smax |diff| %.0e", diff > 1e-9 ? "DIFFERENT: " : "", diff);
+            return std::string(text);
+        };
+#else
+        c.note = "fuzzylite not installed: vigil's times only";
+#endif
+        return c;
+    }
+};
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+    vigil_bench::harness h(argc, argv, "bench_fuzzy: vigil's fuzzy engines vs fuzzylite 6, 1000 evaluations a call");
     std::mt19937 rng(2017);
     std::uniform_real_distribution<double> yaw(-65, 65), pitch(-45, 45), dist(0, 100), ang(-60, 60), coin(0, 1);
     std::vector<std::array<double, 3>> three(1000);
@@ -112,11 +99,21 @@ int main() {
         x = {yaw(rng), pitch(rng), pitch(rng), coin(rng) < 0.2 ? 1.0 : 0.0, coin(rng) < 0.2 ? 1.0 : 0.0,
              coin(rng) < 0.2 ? 1.0 : 0.0, dist(rng), ang(rng)};
     for (int resolution : {100, 1000}) {
+        const std::string res = " res " + std::to_string(resolution);
         const auto e3 = fz::mamdani(fz::inputs(cr::yaw, cr::distance, cr::angle),
                                     fz::outputs(cr::risk.with(fz::centroid(resolution))), fz::rules(cr::three_input_rules()));
-        run("45 rules, 3 inputs", e3, three, false);
+        std::unique_ptr<fuzzy_case<3, std::remove_cv_t<decltype(e3)>>> c3;
+        h.add("45 rules, 3 inputs" + res, [&] {
+            c3 = std::make_unique<fuzzy_case<3, std::remove_cv_t<decltype(e3)>>>(e3, three, false, "three");
+            return c3->make();
+        });
         const auto e8 = fz::mamdani(fz::inputs(cr::yaw, cr::pitch, cr::roll, cr::eye, cr::yawning, cr::nodding, cr::distance, cr::angle),
                                     fz::outputs(cr::risk.with(fz::centroid(resolution))), cr::eight_input_rules());
-        run("63 rules, 8 inputs", e8, eight, true);
+        std::unique_ptr<fuzzy_case<8, std::remove_cv_t<decltype(e8)>>> c8;
+        h.add("63 rules, 8 inputs" + res, [&] {
+            c8 = std::make_unique<fuzzy_case<8, std::remove_cv_t<decltype(e8)>>>(e8, eight, true, "eight");
+            return c8->make();
+        });
     }
+    return h.finish();
 }
