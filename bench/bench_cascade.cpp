@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
         cv::CascadeClassifier theirs(path);
         const vigil::cascade ours = vigil::load_cascade(path);
         const vigil::image_view<const vigil::gray8> view(bc.image.data, bc.image.cols, bc.image.rows,
-                                                         static_cast<std::ptrdiff_t>(bc.image.step));
+                                                         vigil::byte_stride(bc.image.step));
         vigil::detect_params p;
         p.scale_factor = bc.scale_factor;
         p.min_neighbors = 3;

@@ -83,7 +83,7 @@ bool same(const cv::Mat& m, image_view<const T> v) {
 
 template <class T>
 image_view<const T> view_of(const cv::Mat& m) {
-    return {m.ptr<T>(), m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step / sizeof(T))};
+    return {m.ptr<T>(), m.cols, m.rows, byte_stride(m.step)};
 }
 
 // The measured calls, out of line so that callgrind attributes their instructions.

@@ -47,7 +47,7 @@ double median_ms(F f, int repeats = 7) {
 }
 
 vigil::image_view<const vigil::gray8> view_of(const cv::Mat& m) {
-    return {m.ptr<vigil::gray8>(), m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
+    return {m.ptr<vigil::gray8>(), m.cols, m.rows, vigil::byte_stride(m.step)};
 }
 
 std::vector<fs::path> frames(const fs::path& folder) {

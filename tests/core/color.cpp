@@ -291,7 +291,7 @@ TEST_CASE("color: the SIMD paths equal the portable path on every colour, in eve
 namespace {
 template <class P>
 cv::Mat mat_of(const image<P>& img, int type) {
-    return cv::Mat(img.height(), img.width(), type, const_cast<P*>(img.data()), std::size_t(img.stride()) * sizeof(P));
+    return cv::Mat(img.height(), img.width(), type, const_cast<P*>(img.data()), std::size_t(img.stride_bytes()));
 }
 }  // namespace
 
@@ -347,10 +347,10 @@ TEST_CASE("color: identical to cv::cvtColor on real images (8-bit), close on flo
         REQUIRE(!bgr.empty());
         // An odd-sized, strided window: rows are not contiguous and tails are non-trivial.
         const cv::Mat roi = bgr(cv::Rect(3, 1, bgr.cols - 8, bgr.rows - 3));
-        const image_view<const bgr8> view(roi.ptr<bgr8>(), roi.cols, roi.rows, std::ptrdiff_t(roi.step / 3));
+        const image_view<const bgr8> view(roi.ptr<bgr8>(), roi.cols, roi.rows, byte_stride(roi.step));
         cv::Mat rgb_m;
         cv::cvtColor(roi, rgb_m, cv::COLOR_BGR2RGB);
-        const image_view<const rgb8> rgb(rgb_m.ptr<rgb8>(), rgb_m.cols, rgb_m.rows, std::ptrdiff_t(rgb_m.step / 3));
+        const image_view<const rgb8> rgb(rgb_m.ptr<rgb8>(), rgb_m.cols, rgb_m.rows, byte_stride(rgb_m.step));
         cv::Mat cv_hsv, cv_grey;
         cv::cvtColor(roi, cv_hsv, cv::COLOR_BGR2HSV);
         cv::cvtColor(roi, cv_grey, cv::COLOR_BGR2GRAY);
@@ -378,7 +378,7 @@ TEST_CASE("color: identical to cv::cvtColor on real images (8-bit), close on flo
         cv::Mat cv_fhsv, cv_fgrey;
         cv::cvtColor(f, cv_fhsv, cv::COLOR_BGR2HSV);
         cv::cvtColor(f, cv_fgrey, cv::COLOR_BGR2GRAY);
-        const image_view<const bgr32f> fv(f.ptr<bgr32f>(), f.cols, f.rows, std::ptrdiff_t(f.step / sizeof(bgr32f)));
+        const image_view<const bgr32f> fv(f.ptr<bgr32f>(), f.cols, f.rows, byte_stride(f.step));
         image<hsv32f> fh(f.cols, f.rows);
         image<gray32f> fg(f.cols, f.rows);
         to_hsv(fv, fh.view());

@@ -146,7 +146,7 @@ TEST_CASE("integral: identical to cv::integral on real images") {
         REQUIRE(!grey.empty());
         cv::Mat cs, cq, ct;
         cv::integral(grey, cs, cq, ct, CV_32S, CV_64F);
-        image_view<const gray8> v(grey.ptr<gray8>(), grey.cols, grey.rows, std::ptrdiff_t(grey.step));
+        image_view<const gray8> v(grey.ptr<gray8>(), grey.cols, grey.rows, byte_stride(grey.step));
         image<std::int32_t> s(grey.cols + 1, grey.rows + 1), t(grey.cols + 1, grey.rows + 1);
         image<double> q(grey.cols + 1, grey.rows + 1);
         integral(v, s.view(), q.view(), t.view());

@@ -136,7 +136,7 @@ TEST_CASE("integral paths: identical to cv::integral on real images") {
         REQUIRE(!grey.empty());
         cv::Mat cs, cq, ct;
         cv::integral(grey, cs, cq, ct, CV_32S, CV_64F);
-        const image_view<const gray8> v(grey.ptr<gray8>(), grey.cols, grey.rows, std::ptrdiff_t(grey.step));
+        const image_view<const gray8> v(grey.ptr<gray8>(), grey.cols, grey.rows, byte_stride(grey.step));
         for (simd_path p : paths()) {
             image<std::int32_t> s(grey.cols + 1, grey.rows + 1), s_only(grey.cols + 1, grey.rows + 1);
             image<std::int32_t> t(grey.cols + 1, grey.rows + 1);

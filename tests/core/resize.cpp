@@ -182,7 +182,7 @@ int count_differences(image_view<const gray8> ours, const cv::Mat& theirs) {
 /// destinations are sub-views of larger images too (row padding, unaligned start).
 void compare_both(image_view<const gray8> src, int dw, int dh, tally& t) {
     cv::Mat s(src.height(), src.width(), CV_8U, const_cast<gray8*>(src.data()),
-              static_cast<std::size_t>(src.stride()));
+              static_cast<std::size_t>(src.stride_bytes()));
     cv::Mat linear, exact;
     cv::resize(s, linear, cv::Size(dw, dh), 0, 0, cv::INTER_LINEAR);
     cv::resize(s, exact, cv::Size(dw, dh), 0, 0, cv::INTER_LINEAR_EXACT);
@@ -192,7 +192,7 @@ void compare_both(image_view<const gray8> src, int dw, int dh, tally& t) {
         detail::resize_linear(src, a.view(), k);
         detail::resize_linear_exact(src, bv, k);
         const int da = count_differences(a.cview(), linear), db = count_differences(bv, exact);
-        INFO(src.width() << "x" << src.height() << " (stride " << src.stride() << ") -> " << dw << "x" << dh
+        INFO(src.width() << "x" << src.height() << " (stride " << src.stride_bytes() << " bytes) -> " << dw << "x" << dh
                          << ", kernel " << name(k) << ": " << da << " / " << db << " pixels differ");
         CHECK(da == 0);
         CHECK(db == 0);

@@ -147,7 +147,7 @@ TEST_CASE("vgc: a cascade read from .vgc detects what OpenCV detects with the XM
     std::filesystem::remove(vgc);
     const cv::Mat grey = cv::imread(photo->string(), cv::IMREAD_GRAYSCALE);
     REQUIRE_FALSE(grey.empty());
-    const image_view<const gray8> view(grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step));
+    const image_view<const gray8> view(grey.data, grey.cols, grey.rows, byte_stride(grey.step));
     detect_params p;
     p.min_neighbors = 0;
     std::vector<std::array<int, 4>> ours, theirs;

@@ -30,7 +30,7 @@ TEST_CASE("compiled-in cascade: same tables and same detections as the loaded XM
     if (!photo) return;
     const cv::Mat grey = cv::imread(photo->string(), cv::IMREAD_GRAYSCALE);
     REQUIRE_FALSE(grey.empty());
-    const image_view<const gray8> view(grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step));
+    const image_view<const gray8> view(grey.data, grey.cols, grey.rows, byte_stride(grey.step));
     detect_params p;
     p.min_neighbors = 0;
     const auto a = detect(compiled, view, p);

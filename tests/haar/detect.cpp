@@ -47,7 +47,7 @@ const fixture& data() {
 }
 
 image_view<const gray8> view_of(const cv::Mat& m) {
-    return {m.data, m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
+    return {m.data, m.cols, m.rows, byte_stride(m.step)};
 }
 
 std::vector<std::array<int, 5>> sorted(const std::vector<detection>& d) {

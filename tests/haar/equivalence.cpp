@@ -103,7 +103,7 @@ struct tally {
 void compare_image(const fs::path& file, const std::vector<double>& factors, tally& t, int threads, bool scores = false) {
     const cv::Mat grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
     REQUIRE_FALSE(grey.empty());
-    const vigil::image_view<const vigil::gray8> view(grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step));
+    const vigil::image_view<const vigil::gray8> view(grey.data, grey.cols, grey.rows, vigil::byte_stride(grey.step));
     for (auto& c : cascades())
         for (const double sf : factors)
             for (const int mn : {0, 3}) {

@@ -190,7 +190,7 @@ void compare(const std::vector<float>& ours, const std::vector<float>& theirs, c
 }
 
 vigil::image_view<const vigil::gray8> view_of(const cv::Mat& m) {
-    return {m.ptr<vigil::gray8>(), m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step)};
+    return {m.ptr<vigil::gray8>(), m.cols, m.rows, vigil::byte_stride(m.step)};
 }
 
 }  // namespace

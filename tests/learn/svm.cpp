@@ -206,7 +206,7 @@ TEST_CASE("SVM: HOG + linear SVM tells GTI car patches from road background", "[
             const cv::Mat grey = cv::imread(files[i].string(), cv::IMREAD_GRAYSCALE);
             REQUIRE(grey.size() == cv::Size(64, 64));
             const auto d = hog.compute(vigil::image_view<const vigil::gray8>(grey.ptr<vigil::gray8>(), 64, 64,
-                                                                             static_cast<std::ptrdiff_t>(grey.step)));
+                                                                             vigil::byte_stride(grey.step)));
             const bool is_test = (kept / 10) % 5 == 4;
             (is_test ? test : train).insert((is_test ? test : train).end(), d.begin(), d.end());
             (is_test ? test_y : train_y).push_back(label);

@@ -63,8 +63,8 @@ image<float> vigil_disparity(const image<gray8>& l, const image<gray8>& r, int c
 #if VIGIL_HAVE_OPENCV
 image<float> sgbm_disparity(const image<gray8>& l, const image<gray8>& r, int count) {
     cv::setNumThreads(1);
-    const cv::Mat ml(l.height(), l.width(), CV_8U, const_cast<gray8*>(l.data()), static_cast<std::size_t>(l.stride()));
-    const cv::Mat mr(r.height(), r.width(), CV_8U, const_cast<gray8*>(r.data()), static_cast<std::size_t>(r.stride()));
+    const cv::Mat ml(l.height(), l.width(), CV_8U, const_cast<gray8*>(l.data()), static_cast<std::size_t>(l.stride_bytes()));
+    const cv::Mat mr(r.height(), r.width(), CV_8U, const_cast<gray8*>(r.data()), static_cast<std::size_t>(r.stride_bytes()));
     auto sgbm = cv::StereoSGBM::create(0, count, 5, 8 * 25, 32 * 25, 1, 63, 10, 100, 32, cv::StereoSGBM::MODE_HH);
     cv::Mat d16;
     sgbm->compute(ml, mr, d16);

@@ -453,11 +453,11 @@ template <bool Bgr>
 #endif  // VIGIL_X86_AVX2
 
 /// Runs `row(src, dst, n)` over the rows of a conversion, as one long row when both views are
-/// contiguous.
+/// contiguous; row by row otherwise, so that the padding between rows is neither read nor written.
 template <class Src, class Dst, class Row>
 void for_each_row(const image_view<const Src>& src, const image_view<Dst>& dst, Row row) {
     if (src.empty()) return;
-    if (src.stride() == src.width() && dst.stride() == dst.width()) {
+    if (src.contiguous() && dst.contiguous()) {
         row(src.data(), dst.data(), static_cast<std::ptrdiff_t>(src.width()) * src.height());
         return;
     }

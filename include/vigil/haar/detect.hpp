@@ -387,7 +387,7 @@ inline void prepare(const program& p, image_view<const gray8> image, const level
         }
     }
     if (p.tilted) {
-        image_view<std::uint32_t> tilted(sum + 2 * p.plane, w + 1, h + 1, s);
+        image_view<std::uint32_t> tilted(sum + 2 * p.plane, w + 1, h + 1, element_stride(s));
         tilted_integral(image_view<const gray8>(scaled), tilted);
     }
     if (split) {

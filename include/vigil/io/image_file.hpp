@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -337,8 +338,10 @@ namespace detail {
 template <class Pixel>
 void write_png_pixels(const std::filesystem::path& path, image_view<const Pixel> view, int channels) {
     require_non_empty(view, "write_png");
+    if (view.stride_bytes() > std::numeric_limits<int>::max())
+        fail("write_png: a row stride of " + std::to_string(view.stride_bytes()) + " bytes is more than stb's int holds");
     const int ok = stbi_write_png(path.string().c_str(), view.width(), view.height(), channels, view.data(),
-                                  static_cast<int>(view.stride() * static_cast<std::ptrdiff_t>(sizeof(Pixel))));
+                                  static_cast<int>(view.stride_bytes()));
     if (!ok) fail("write_png: cannot write '" + path.string() + "'");
 }
 }  // namespace detail
