@@ -5,8 +5,12 @@
 // by padding_intact().
 #pragma once
 
+#include <catch2/catch.hpp>
+
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
+#include <random>
 #include <type_traits>
 #include <vector>
 #include <vigil/core/image_view.hpp>
@@ -94,6 +98,44 @@ bool same_pixels(vigil::image_view<A> a, vigil::image_view<B> b) {
     for (int y = 0; y < a.height(); ++y)
         if (std::memcmp(a.row_ptr(y), b.row_ptr(y), static_cast<std::size_t>(a.width()) * sizeof(A)) != 0) return false;
     return true;
+}
+
+/// A contiguous width x height buffer of the pixels make(rng) gives, row by row, from a fixed seed.
+template <class T, class Make>
+poisoned_buffer<T> random_buffer(int width, int height, unsigned seed, Make make) {
+    auto out = poisoned_buffer<T>::contiguous(width, height);
+    std::mt19937 rng(seed);
+    const vigil::image_view<T> v = out.view();
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) v(x, y) = make(rng);
+    return out;
+}
+
+/// A uniformly random byte (std::mt19937 is the same on every platform).
+inline std::uint8_t random_byte(std::mt19937& rng) { return static_cast<std::uint8_t>(rng() & 0xff); }
+
+/// The output of a kernel run on padded rows equals its output on contiguous rows, bit for bit,
+/// and neither run wrote outside its pixels (the padding, or past the last row).
+template <class T>
+void check_same_output(const poisoned_buffer<T>& padded, const poisoned_buffer<T>& contiguous) {
+    CHECK(same_pixels(padded.cview(), contiguous.cview()));
+    CHECK(padded.padding_intact());
+    CHECK(contiguous.padding_intact());
+}
+
+/// The byte-stride test of a kernel `run(in, out)` that writes one out_width x out_height view of
+/// Out: run on a padded copy of `input` into a padded output, and on a contiguous copy into a
+/// contiguous output (the independent truth), it gives the same pixels, writes no padding and
+/// leaves its input's padding alone. An in-place kernel is run as `copy(in, out); kernel(out)`.
+template <class Out, class In, class Run>
+void check_padded(vigil::image_view<const In> input, int out_width, int out_height, Run run) {
+    auto padded_in = padded_copy(input), contiguous_in = contiguous_copy(input);
+    auto padded_out = poisoned_buffer<Out>::padded(out_width, out_height);
+    auto contiguous_out = poisoned_buffer<Out>::contiguous(out_width, out_height);
+    run(padded_in.cview(), padded_out.view());
+    run(contiguous_in.cview(), contiguous_out.view());
+    check_same_output(padded_out, contiguous_out);
+    CHECK(padded_in.padding_intact());
 }
 
 }  // namespace vigil_test
