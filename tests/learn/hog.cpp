@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "padded_buffer.hpp"
 #include "test_data.hpp"
 #include "vigil/core/image.hpp"
 #include "vigil/learn/hog.hpp"
@@ -147,6 +148,39 @@ TEST_CASE("HOG: L2 descriptor is invariant to brightness and contrast (Fig. 4.10
     // A flat window has no gradients: every block stays zero (documented result, no NaN).
     const vigil::image<vigil::gray8> flat(64, 128, vigil::gray8{77});
     for (float v : h.compute(flat.view())) REQUIRE(v == 0.f);
+}
+
+TEST_CASE("padded rows: central_gradient", "[learn][hog][padded]") {
+    // 37 x 9 grey in rows of 40 bytes: every pixel's gradient, the mirrored edges included.
+    const auto src = vigil_test::random_buffer<vigil::gray8>(37, 9, 1, vigil_test::random_byte);
+    const auto padded = vigil_test::padded_copy(src.cview());
+    long bad = 0;
+    for (int y = 0; y < 9; ++y)
+        for (int x = 0; x < 37; ++x) {
+            const auto a = vigil::central_gradient(padded.cview(), x, y), b = vigil::central_gradient(src.cview(), x, y);
+            bad += a.dx != b.dx || a.dy != b.dy;
+        }
+    CHECK(bad == 0);
+}
+
+TEST_CASE("padded rows: hog::compute, of a window and at a position in an image", "[learn][hog][padded]") {
+    // A 101 x 150 image in rows of 104 bytes; windows at the image's edges read mirrored pixels,
+    // windows inside read pixels beyond the window: both through the stride.
+    const auto src = vigil_test::random_buffer<vigil::gray8>(101, 150, 2, vigil_test::random_byte);
+    const auto padded = vigil_test::padded_copy(src.cview());
+    for (const auto& params : {vigil::hog_parameters::book(), vigil::hog_parameters::opencv({64, 128}, true)}) {
+        const vigil::hog h(params);
+        std::vector<float> a(h.descriptor_size()), b(h.descriptor_size());
+        for (const vigil::point<int> at : {vigil::point<int>{0, 0}, vigil::point<int>{37, 22}, vigil::point<int>{18, 5}}) {
+            h.compute(padded.cview(), at, a);
+            h.compute(src.cview(), at, b);
+            INFO("window at (" << at.x << ", " << at.y << ")");
+            CHECK(a == b);
+        }
+        const auto window = vigil_test::padded_copy(vigil::sub(src.cview(), {30, 10, 64, 128}));
+        const auto contiguous = vigil_test::contiguous_copy(vigil::sub(src.cview(), {30, 10, 64, 128}));
+        CHECK(h.compute(window.cview()) == h.compute(contiguous.cview()));
+    }
 }
 
 TEST_CASE("HOG: bad input gets a clear vigil::error", "[learn][hog]") {
