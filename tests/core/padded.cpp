@@ -57,7 +57,7 @@ poisoned_buffer<gray8> random_grey(int w, int h, unsigned seed) { return random_
 
 }  // namespace
 
-TEST_CASE("padded rows: image(view) and image(w, h, row_alignment) copy pixels, not padding") {
+TEST_CASE("padded rows: image(view) and image(w, h, row_alignment) copy pixels, not padding", "[padded]") {
     const auto src = random_colour8<rgb8>(colour_width, rows, 1);
     const auto padded = padded_copy(src.cview());
     const image<rgb8> owned(padded.cview());
@@ -67,7 +67,7 @@ TEST_CASE("padded rows: image(view) and image(w, h, row_alignment) copy pixels, 
     CHECK(vigil_test::same_pixels(aligned.cview(), src.cview()));
 }
 
-TEST_CASE("padded rows: to_gray, 8-bit on every SIMD path, and float") {
+TEST_CASE("padded rows: to_gray, 8-bit on every SIMD path, and float", "[padded]") {
     const auto rgb = random_colour8<rgb8>(colour_width, rows, 2);
     const auto bgr = random_colour8<bgr8>(colour_width, rows, 3);
     for (simd_path p : paths()) {
@@ -86,7 +86,7 @@ TEST_CASE("padded rows: to_gray, 8-bit on every SIMD path, and float") {
     CHECK(vigil_test::same_pixels(owned.cview(), expected.cview()));
 }
 
-TEST_CASE("padded rows: to_hsv, 8-bit on every SIMD path, and float") {
+TEST_CASE("padded rows: to_hsv, 8-bit on every SIMD path, and float", "[padded]") {
     const auto rgb = random_colour8<rgb8>(colour_width, rows, 6);
     const auto bgr = random_colour8<bgr8>(colour_width, rows, 7);
     for (simd_path p : paths()) {
@@ -104,7 +104,7 @@ TEST_CASE("padded rows: to_hsv, 8-bit on every SIMD path, and float") {
     CHECK(vigil_test::same_pixels(owned.cview(), expected.cview()));
 }
 
-TEST_CASE("padded rows: to_hsi and book_hsv") {
+TEST_CASE("padded rows: to_hsi and book_hsv", "[padded]") {
     const auto run = [](auto in, auto out) { to_hsi(in, out); };
     check_padded<hsi32f>(random_colour8<rgb8>(colour_width, rows, 10).cview(), colour_width, rows, run);
     check_padded<hsi32f>(random_colour8<bgr8>(colour_width, rows, 11).cview(), colour_width, rows, run);
@@ -114,7 +114,7 @@ TEST_CASE("padded rows: to_hsi and book_hsv") {
                          [](auto in, auto out) { book_hsv(in, out); });
 }
 
-TEST_CASE("padded rows: integral (sum, squared sum, tilted) on every SIMD path") {
+TEST_CASE("padded rows: integral (sum, squared sum, tilted) on every SIMD path", "[padded]") {
     for (int w : {grey_width, colour_width}) {
         const auto src = random_grey(w, rows, 15);
         for (simd_path p : paths()) {
@@ -143,7 +143,7 @@ TEST_CASE("padded rows: integral (sum, squared sum, tilted) on every SIMD path")
     }
 }
 
-TEST_CASE("padded rows: rect_sum, tilted_rect_sum and integral_image read padded integrals") {
+TEST_CASE("padded rows: rect_sum, tilted_rect_sum and integral_image read padded integrals", "[padded]") {
     const auto src = random_grey(grey_width, rows, 17);
     const int w = grey_width + 1, h = rows + 1;
     auto sum = poisoned_buffer<std::int32_t>::padded(w, h), tilted = poisoned_buffer<std::int32_t>::padded(w, h);
@@ -173,7 +173,7 @@ TEST_CASE("padded rows: rect_sum, tilted_rect_sum and integral_image read padded
     CHECK(bad == 0);
 }
 
-TEST_CASE("padded rows: resize_linear and resize_linear_exact on every kernel set") {
+TEST_CASE("padded rows: resize_linear and resize_linear_exact on every kernel set", "[padded]") {
     using detail::resize_kernel;
     std::vector<resize_kernel> kernels{resize_kernel::portable};
     if (VIGIL_X86_SSE2) kernels.push_back(resize_kernel::sse2);
@@ -189,7 +189,7 @@ TEST_CASE("padded rows: resize_linear and resize_linear_exact on every kernel se
         }
 }
 
-TEST_CASE("padded rows: histogram and mode") {
+TEST_CASE("padded rows: histogram and mode", "[padded]") {
     const auto src = random_grey(grey_width, rows, 19);
     const auto padded = padded_copy(src.cview());
     CHECK(histogram(padded.cview()) == histogram(src.cview()));
@@ -197,7 +197,7 @@ TEST_CASE("padded rows: histogram and mode") {
     CHECK(mode(padded.cview()) == mode(src.cview()));
 }
 
-TEST_CASE("padded rows: statistics, mean, variance, standard_deviation") {
+TEST_CASE("padded rows: statistics, mean, variance, standard_deviation", "[padded]") {
     const auto grey = random_grey(grey_width, rows, 20);
     const auto flt = random_buffer<float>(grey_width, rows, 21, [](std::mt19937& r) { return std::uniform_real_distribution<float>(-5.f, 5.f)(r); });
     const auto i16 = random_buffer<std::int16_t>(grey_width, rows, 22, [](std::mt19937& r) { return static_cast<std::int16_t>(r() % 2001); });
@@ -216,7 +216,7 @@ TEST_CASE("padded rows: statistics, mean, variance, standard_deviation") {
     same(i16);
 }
 
-TEST_CASE("padded rows: hybrid_intensity (Eq. 5.1)") {
+TEST_CASE("padded rows: hybrid_intensity (Eq. 5.1)", "[padded]") {
     const auto src = random_grey(grey_width, rows, 23);
     const auto padded = padded_copy(src.cview());
     CHECK(hybrid_intensity(padded.cview()) == hybrid_intensity(src.cview()));
@@ -224,7 +224,7 @@ TEST_CASE("padded rows: hybrid_intensity (Eq. 5.1)") {
     CHECK(hybrid_intensity(padded.cview(), cheek, forehead) == hybrid_intensity(src.cview(), cheek, forehead));
 }
 
-TEST_CASE("padded rows: plot, fill_rect, draw_rect, draw_line, draw_text, draw_label stay inside the pixels") {
+TEST_CASE("padded rows: plot, fill_rect, draw_rect, draw_line, draw_text, draw_label stay inside the pixels", "[padded]") {
     // Shapes that cross every edge: clipping must stop at the row's last pixel, not at the stride.
     const auto scene = [](auto in, auto out) {
         using P = std::remove_cv_t<typename decltype(out)::element_type>;
@@ -245,7 +245,7 @@ TEST_CASE("padded rows: plot, fill_rect, draw_rect, draw_line, draw_text, draw_l
 }
 
 #if VIGIL_HAVE_OPENCV
-TEST_CASE("padded rows: to_hsv and to_gray equal cv::cvtColor on a cv::Mat with a 304-byte step") {
+TEST_CASE("padded rows: to_hsv and to_gray equal cv::cvtColor on a cv::Mat with a 304-byte step", "[padded]") {
     const auto src = random_colour8<rgb8>(colour_width, rows, 27);
     const auto padded = padded_copy(src.cview());
     const image_view<const rgb8> in = padded.cview();
@@ -273,7 +273,7 @@ TEST_CASE("padded rows: to_hsv and to_gray equal cv::cvtColor on a cv::Mat with 
     }
 }
 
-TEST_CASE("padded rows: integral equals cv::integral on a cv::Mat with a 40-byte step") {
+TEST_CASE("padded rows: integral equals cv::integral on a cv::Mat with a 40-byte step", "[padded]") {
     const auto src = random_grey(grey_width, rows, 28);
     const auto padded = padded_copy(src.cview());
     const image_view<const gray8> in = padded.cview();
@@ -300,10 +300,10 @@ TEST_CASE("padded rows: integral equals cv::integral on a cv::Mat with a 40-byte
     }
 }
 #else
-TEST_CASE("padded rows: to_hsv and to_gray equal cv::cvtColor on a cv::Mat with a 304-byte step") {
+TEST_CASE("padded rows: to_hsv and to_gray equal cv::cvtColor on a cv::Mat with a 304-byte step", "[padded]") {
     vigil_test::skipped("OpenCV not installed");
 }
-TEST_CASE("padded rows: integral equals cv::integral on a cv::Mat with a 40-byte step") {
+TEST_CASE("padded rows: integral equals cv::integral on a cv::Mat with a 40-byte step", "[padded]") {
     vigil_test::skipped("OpenCV not installed");
 }
 #endif

@@ -6,6 +6,7 @@
 #include <random>
 #include <vigil/io/image_file.hpp>
 
+#include "padded_buffer.hpp"
 #include "test_data.hpp"
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/imgcodecs.hpp>
@@ -37,6 +38,23 @@ TEST_CASE("image_file: PNG round trip keeps every pixel") {
     for (int y = 0; y < 3; ++y)
         for (int x = 0; x < 5; ++x) REQUIRE(back(x, y) == img(x, y));
     std::filesystem::remove(path);
+}
+
+TEST_CASE("padded rows: write_png, RGB rows of 304 bytes and grey rows of 40", "[padded]") {
+    // The PNG of a padded view is the PNG of the contiguous image, byte for byte, and decodes to it.
+    const auto rgb = vigil_test::random_buffer<rgb8>(101, 7, 1, [](std::mt19937& r) {
+        return rgb8{vigil_test::random_byte(r), vigil_test::random_byte(r), vigil_test::random_byte(r)};
+    });
+    const auto padded_rgb = vigil_test::padded_copy(rgb.cview());
+    REQUIRE(padded_rgb.cview().stride_bytes() == 304);
+    const std::string rgb_png = png_bytes(padded_rgb.cview(), "vigil_padded_rgb.png");
+    CHECK(rgb_png == png_bytes(rgb.cview(), "vigil_contiguous_rgb.png"));
+    CHECK(vigil_test::same_pixels(decode_rgb(bytes_of(rgb_png)).cview(), rgb.cview()));
+    const auto grey = vigil_test::random_buffer<gray8>(37, 9, 2, vigil_test::random_byte);
+    const auto padded_grey = vigil_test::padded_copy(grey.cview());
+    const std::string grey_png = png_bytes(padded_grey.cview(), "vigil_padded_grey.png");
+    CHECK(grey_png == png_bytes(grey.cview(), "vigil_contiguous_grey.png"));
+    CHECK(vigil_test::same_pixels(decode_gray(bytes_of(grey_png)).cview(), grey.cview()));
 }
 
 TEST_CASE("image_file: real PGM and PNG files") {

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vigil/io/pfm.hpp>
 
+#include "padded_buffer.hpp"
 #include "test_data.hpp"
 
 using namespace vigil;
@@ -55,6 +57,21 @@ TEST_CASE("pfm: round trip through format_pfm") {
     const image<float> b = parse_pfm(bytes);
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 3; ++x) CHECK(b(x, y) == a(x, y));
+}
+
+TEST_CASE("padded rows: format_pfm and write_pfm", "[padded]") {
+    // Float rows of 148 bytes padded to 152: the same file as the contiguous image.
+    const auto src = vigil_test::random_buffer<float>(37, 9, 1, [](std::mt19937& r) {
+        return std::uniform_real_distribution<float>(-100.f, 100.f)(r);
+    });
+    const auto padded = vigil_test::padded_copy(src.cview());
+    REQUIRE(padded.cview().stride_bytes() == 152);
+    const std::string bytes = format_pfm(padded.cview());
+    CHECK(bytes == format_pfm(src.cview()));
+    const auto path = std::filesystem::temp_directory_path() / "vigil_padded.pfm";
+    write_pfm(path, padded.cview());
+    CHECK(vigil_test::same_pixels(read_pfm(path).cview(), src.cview()));
+    std::filesystem::remove(path);
 }
 
 TEST_CASE("pfm: malformed files give vigil::error") {
