@@ -53,7 +53,8 @@ public:
         : data_(data), width_(width), height_(height), stride_bytes_(stride.value),
           stride_pixels_(stride.value / pixel_bytes) {
         if (width < 0 || height < 0)
-            fail("image_view: size " + std::to_string(width) + "x" + std::to_string(height) + " is negative");
+            fail("image_view: size " + std::to_string(width) + "x" + std::to_string(height) +
+                 " is negative");
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(width) * pixel_bytes;
         if (stride.value < row)
             fail("image_view: stride of " + std::to_string(stride.value) + " bytes is smaller than a row of " +
@@ -96,8 +97,8 @@ public:
     [[nodiscard]] constexpr T& operator()(int x, int y) const {
         if constexpr (VIGIL_CHECKED) {
             if (x < 0 || y < 0 || x >= width_ || y >= height_)
-                fail("image_view: pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") outside " +
-                     std::to_string(width_) + "x" + std::to_string(height_));
+                fail("image_view: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                     ") outside " + std::to_string(width_) + "x" + std::to_string(height_));
         }
         return row_ptr(y)[x];
     }
