@@ -31,7 +31,8 @@ constexpr std::ptrdiff_t padded_stride(int width) {
 }
 
 /// A width x height image of T whose rows are `stride` bytes apart, starting `lead` bytes into a
-/// poisoned byte buffer (so that row 0 is not where an allocator would put it).
+/// poisoned byte buffer (so that row 0 is not where an allocator would put it) that ends 16
+/// poisoned bytes after the last row (to catch writes past it).
 template <class T>
 class poisoned_buffer {
     static_assert(alignof(T) <= __STDCPP_DEFAULT_NEW_ALIGNMENT__, "std::vector's storage must align T");
