@@ -1,4 +1,7 @@
-// Must not compile: a compile-time engine with an empty rule base.
+// Must not compile: a compile-time engine with an empty rule base. Its size is part of the type,
+// so this is a static_assert even where the engine is not constexpr (it used to be a run-time
+// error there).
+// expect-error: the rule base is empty
 #include <vigil/fusion/fuzzy/collision_risk.hpp>
 
 namespace fz = vigil::fuzzy;
@@ -6,10 +9,10 @@ namespace cr = vigil::fuzzy::collision_risk;
 
 int main() {
 #ifndef VIGIL_COMPILE_FAIL_CONTROL
-    constexpr auto engine = fz::mamdani(fz::inputs(cr::yaw), fz::outputs(cr::risk), fz::rules());
+    const auto engine = fz::mamdani(fz::inputs(cr::yaw), fz::outputs(cr::risk), fz::rules());
 #else
-    constexpr auto engine = fz::mamdani(fz::inputs(cr::yaw), fz::outputs(cr::risk),
-                                        fz::rules(fz::if_(cr::yaw.is(cr::yaw["left"])).then(cr::risk.is(cr::risk["high"]))));
+    const auto engine = fz::mamdani(fz::inputs(cr::yaw), fz::outputs(cr::risk),
+                                    fz::rules(fz::if_(cr::yaw.is(cr::yaw["left"])).then(cr::risk.is(cr::risk["high"]))));
 #endif
     return engine.rule_count > 5;
 }

@@ -1,5 +1,6 @@
-// Must not compile: a misspelt term name ("lft") looked up in a constant expression throws,
-// which makes the initialiser not a constant expression.
+// Must not compile: a misspelt term name ("lft") looked up in a constant expression reaches the
+// failure (unknown_term, not constexpr), which makes the initialiser not a constant expression.
+// expect-error: unknown_term
 #include <vigil/fusion/fuzzy/collision_risk.hpp>
 
 namespace cr = vigil::fuzzy::collision_risk;

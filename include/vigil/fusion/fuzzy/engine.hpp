@@ -12,6 +12,7 @@
 
 #include "vigil/core/error.hpp"
 #include "vigil/fusion/fuzzy/detail/inference.hpp"
+#include "vigil/fusion/fuzzy/detail/messages.hpp"
 #include "vigil/fusion/fuzzy/mamdani_operators.hpp"
 #include "vigil/fusion/fuzzy/membership.hpp"
 #include "vigil/fusion/fuzzy/output_settings.hpp"
@@ -61,6 +62,34 @@ struct rule_block_spec {
     std::vector<rule_spec> rules;
 };
 
+namespace detail {
+/// Why `r` is not a well-formed rule over `inputs` and `outputs` (nullptr when it is): variable and
+/// term indices in range, a postfix program that leaves one degree, a consequent, a weight in
+/// [0, 1]. What engine::try_validate and try_rule_text (fll.hpp) check of each rule.
+inline const char* rule_error(const std::vector<input_spec>& inputs, const std::vector<output_spec>& outputs,
+                              const rule_spec& r) {
+    std::size_t depth = 0;
+    for (const auto& n : r.antecedent) {
+        if (n.kind == rule_spec::op::proposition) {
+            if (n.variable >= inputs.size() || n.term >= inputs[n.variable].terms.size())
+                return "fuzzy engine: a rule names an input term that does not exist";
+            ++depth;
+        } else {
+            const std::size_t operands = n.kind == rule_spec::op::negate ? 1 : 2;
+            if (depth < operands) return "fuzzy engine: malformed rule program";
+            depth -= operands - 1;
+        }
+    }
+    if (depth != 1) return "fuzzy engine: malformed rule program";
+    if (r.consequents.empty()) return "fuzzy engine: a rule has no consequent";
+    if (!(r.weight >= 0 && r.weight <= 1)) return "fuzzy engine: a rule weight is not in [0, 1]";
+    for (const auto& c : r.consequents)
+        if (c.output >= outputs.size() || c.term >= outputs[c.output].terms.size())
+            return "fuzzy engine: a rule names an output term that does not exist";
+    return nullptr;
+}
+}  // namespace detail
+
 class engine {
 public:
     std::string name;
@@ -68,81 +97,80 @@ public:
     std::vector<output_spec> outputs;
     std::vector<rule_block_spec> rule_blocks;
 
-    /// Checks the engine: non-empty rule base, indices in range, operators present where rules
-    /// use them, one implication per output. Throws vigil::error naming what is wrong.
-    void validate() const {
-        if (inputs.empty()) fail("fuzzy engine '" + name + "': no input variables");
-        if (outputs.empty()) fail("fuzzy engine '" + name + "': no output variables");
-        std::size_t n_rules = 0;
-        for (const auto& v : inputs) check_variable("input", v.name, v.minimum, v.maximum, v.terms.size());
+    /// Checks the engine: variables with names, finite ranges and terms with valid parameters, a
+    /// non-empty rule base, well-formed rules (detail::rule_error), operators present where rules
+    /// use them, one implication per output. An engine is data (read from a file, built by a
+    /// caller): what is wrong is returned as the error, naming it.
+    result<void> try_validate() const {
+        if (inputs.empty()) return error("fuzzy engine '" + name + "': no input variables");
+        if (outputs.empty()) return error("fuzzy engine '" + name + "': no output variables");
+        for (const auto& v : inputs)
+            if (auto checked = check_variable("input", v.name, v.minimum, v.maximum, v.terms); !checked) return checked;
         for (const auto& v : outputs) {
-            check_variable("output", v.name, v.minimum, v.maximum, v.terms.size());
+            if (auto checked = check_variable("output", v.name, v.minimum, v.maximum, v.terms); !checked) return checked;
             if (v.settings.defuzzification.resolution < 1)
-                fail("fuzzy engine: output '" + v.name + "' has a resolution below 1");
+                return error("fuzzy engine: output '" + v.name + "' has a resolution below 1");
         }
+        std::size_t n_rules = 0;
         std::vector<int> implication(outputs.size(), -1);
         for (const auto& b : rule_blocks) {
             for (const auto& r : b.rules) {
                 ++n_rules;
-                std::size_t depth = 0;
+                if (const char* why = detail::rule_error(inputs, outputs, r)) return error(why);
                 for (const auto& n : r.antecedent) {
-                    switch (n.kind) {
-                        case rule_spec::op::proposition:
-                            if (n.variable >= inputs.size() || n.term >= inputs[n.variable].terms.size())
-                                fail("fuzzy engine: a rule names an input term that does not exist");
-                            ++depth;
-                            break;
-                        case rule_spec::op::negate:
-                            if (depth < 1) fail("fuzzy engine: malformed rule program");
-                            break;
-                        case rule_spec::op::conjunction:
-                        case rule_spec::op::disjunction:
-                            if (depth < 2) fail("fuzzy engine: malformed rule program");
-                            if (n.kind == rule_spec::op::conjunction && !b.has_conjunction)
-                                fail("fuzzy engine: rule block '" + b.name + "' has a rule with 'and' but no conjunction");
-                            if (n.kind == rule_spec::op::disjunction && !b.has_disjunction)
-                                fail("fuzzy engine: rule block '" + b.name + "' has a rule with 'or' but no disjunction");
-                            --depth;
-                            break;
-                    }
+                    if (n.kind == rule_spec::op::conjunction && !b.has_conjunction)
+                        return error("fuzzy engine: rule block '" + b.name + "' has a rule with 'and' but no conjunction");
+                    if (n.kind == rule_spec::op::disjunction && !b.has_disjunction)
+                        return error("fuzzy engine: rule block '" + b.name + "' has a rule with 'or' but no disjunction");
                 }
-                if (depth != 1) fail("fuzzy engine: malformed rule program");
-                if (r.consequents.empty()) fail("fuzzy engine: a rule has no consequent");
-                if (!(r.weight >= 0 && r.weight <= 1)) fail("fuzzy engine: a rule weight is not in [0, 1]");
                 for (const auto& c : r.consequents) {
-                    if (c.output >= outputs.size() || c.term >= outputs[c.output].terms.size())
-                        fail("fuzzy engine: a rule names an output term that does not exist");
                     const int imp = static_cast<int>(b.operators.implication);
                     if (implication[c.output] >= 0 && implication[c.output] != imp)
-                        fail("fuzzy engine: output '" + outputs[c.output].name +
-                             "' is concluded by rule blocks with different implications (unsupported)");
+                        return error("fuzzy engine: output '" + outputs[c.output].name +
+                                     "' is concluded by rule blocks with different implications (unsupported)");
                     implication[c.output] = imp;
                 }
             }
         }
-        if (n_rules == 0) fail("fuzzy engine '" + name + "': the rule base is empty, expected at least one rule");
+        if (n_rules == 0) return error("fuzzy engine '" + name + "': the rule base is empty, expected at least one rule");
+        return {};
     }
+    /// try_validate().value(): fails (throws vigil::error) with the same message.
+    void validate() const { try_validate().value(); }
 
-    std::size_t input_index(std::string_view n) const { return index_of(inputs, n, "input"); }
-    std::size_t output_index(std::string_view n) const { return index_of(outputs, n, "output"); }
+    /// The position of the input (output) variable called `n`. The engine may come from a file, so
+    /// a name it lacks is bad data: the error names the engine, `n` and the names it has.
+    result<std::size_t> try_input_index(std::string_view n) const { return index_of(inputs, n, "input"); }
+    result<std::size_t> try_output_index(std::string_view n) const { return index_of(outputs, n, "output"); }
+    /// try_input_index(n).value(), try_output_index(n).value().
+    std::size_t input_index(std::string_view n) const { return try_input_index(n).value(); }
+    std::size_t output_index(std::string_view n) const { return try_output_index(n).value(); }
 
     /// Evaluates for crisp inputs (one per input variable, in order); returns one value per
     /// output. Validates the engine first; for repeated evaluations build a runtime_engine once.
+    /// Errors: try_validate's and runtime_engine::try_evaluate's.
+    result<std::vector<double>> try_evaluate(std::span<const double> crisp) const;
+    /// try_evaluate(crisp).value().
     std::vector<double> evaluate(std::span<const double> crisp) const;
 
 private:
-    /// The position of the variable called `n` in `variables` (inputs or outputs).
     template <class Spec>
-    static std::size_t index_of(const std::vector<Spec>& variables, std::string_view n, const char* kind) {
+    result<std::size_t> index_of(const std::vector<Spec>& variables, std::string_view n, const char* kind) const {
         for (std::size_t i = 0; i < variables.size(); ++i)
             if (variables[i].name == n) return i;
-        fail(std::string("fuzzy engine: no ") + kind + " variable '" + std::string(n) + "'");
+        return error("fuzzy engine " + in_quotes(name) + ": no " + kind + " variable " + in_quotes(n) +
+                     " (expected one of: " + detail::name_list(variables) + ")");
     }
-    static void check_variable(const char* kind, const std::string& n, double lo, double hi, std::size_t terms) {
-        if (n.empty()) fail(std::string("fuzzy engine: an ") + kind + " variable has no name");
+    static result<void> check_variable(const char* kind, const std::string& n, double lo, double hi,
+                                       const std::vector<named_term>& terms) {
+        if (n.empty()) return error(std::string("fuzzy engine: an ") + kind + " variable has no name");
         if (!detail::is_finite(lo) || !detail::is_finite(hi) || !(lo < hi))
-            fail(std::string("fuzzy engine: ") + kind + " '" + n + "' needs a finite range with minimum < maximum");
-        if (terms == 0) fail(std::string("fuzzy engine: ") + kind + " '" + n + "' has no terms");
+            return error(std::string("fuzzy engine: ") + kind + " '" + n + "' needs a finite range with minimum < maximum");
+        if (terms.empty()) return error(std::string("fuzzy engine: ") + kind + " '" + n + "' has no terms");
+        for (const auto& t : terms)
+            if (const char* why = detail::parameter_error(t.function))
+                return error(std::string("fuzzy engine: ") + kind + " '" + n + "' term " + in_quotes(t.name) + ": " + why);
+        return {};
     }
 };
 
@@ -158,8 +186,93 @@ public:
         std::vector<bool> fired;
     };
 
-    explicit runtime_engine(engine spec) : spec_(std::move(spec)) {
-        spec_.validate();
+    /// The engine for `spec`, or try_validate's error: a spec is data (an FLL file, a caller's
+    /// vectors), so an invalid one is returned, not failed.
+    static result<runtime_engine> try_make(engine spec) {
+        if (auto valid = spec.try_validate(); !valid) return valid.error();
+        return runtime_engine(std::move(spec), validated{});
+    }
+    /// try_make(std::move(spec)).value(): fails (throws vigil::error) with the same message.
+    explicit runtime_engine(engine spec) : runtime_engine(try_make(std::move(spec)).value()) {}
+
+    const engine& spec() const { return spec_; }
+    std::size_t input_count() const { return spec_.inputs.size(); }
+    std::size_t output_count() const { return spec_.outputs.size(); }
+
+    /// The outputs for `crisp` (one value per output), or the error of a rejected input (NaN, or
+    /// outside the range under out_of_range::error: bad data). A wrong input count is a broken
+    /// precondition (the caller sizes `crisp` by input_count()) and fails.
+    result<std::vector<double>> try_evaluate(std::span<const double> crisp) const {
+        workspace ws;
+        std::vector<double> values(spec_.outputs.size(), detail::nan);
+        if (auto done = try_evaluate(crisp, values, ws); !done) return done.error();
+        return values;
+    }
+    /// try_evaluate(crisp).value().
+    std::vector<double> evaluate(std::span<const double> crisp) const { return try_evaluate(crisp).value(); }
+
+    /// Evaluates into `values` (one per output). On entry `values` holds the previous results,
+    /// used by outputs with lock_previous when no rule fires (NaN: none); ws.fired tells which
+    /// outputs had a rule fire. A rejected input (NaN; outside the range under out_of_range::error)
+    /// is bad data: its error is returned and `values` and `ws` are left as they were. Spans of
+    /// the wrong sizes are a broken precondition (sized by input_count(), output_count()): fail().
+    result<void> try_evaluate(std::span<const double> crisp, std::span<double> values, workspace& ws) const {
+        const auto& in = spec_.inputs;
+        const auto& out = spec_.outputs;
+        if (crisp.size() != in.size())
+            fail("fuzzy engine '" + spec_.name + "': got " + std::to_string(crisp.size()) + " inputs, expected " +
+                 std::to_string(in.size()));
+        if (values.size() != out.size())
+            fail("fuzzy engine '" + spec_.name + "': got room for " + std::to_string(values.size()) +
+                 " outputs, expected " + std::to_string(out.size()));
+        for (std::size_t i = 0; i < in.size(); ++i)
+            if (detail::rejected(crisp[i], in[i].minimum, in[i].maximum, in[i].range_policy))
+                return detail::input_error(in[i].name, crisp[i], in[i].minimum, in[i].maximum);
+        ws.mu.resize(input_functions_.size());
+        ws.stack.resize(depth_ + 1);
+        ws.acts.resize(out.size());
+        ws.fired.assign(out.size(), false);
+        // Fuzzification.
+        for (std::size_t i = 0; i < in.size(); ++i) {
+            const auto& v = in[i];
+            const double x = detail::fuzzified_at(crisp[i], v.minimum, v.maximum, v.range_policy);
+            const std::size_t first = input_offsets_[i], last = first + v.terms.size();
+            for (std::size_t t = first; t < last; ++t) ws.mu[t] = input_functions_[t](x);
+        }
+        // Firing (Eq. 8.17) in rule order, as fuzzylite's General activation.
+        for (auto& a : ws.acts) a.clear();
+        double* stack = ws.stack.data();
+        for (const auto& r : rules_) {
+            const double strength =
+                r.conjunction == t_norm::minimum && r.disjunction == s_norm::maximum  // the book's operators
+                    ? run_antecedent(r, ws.mu.data(), stack, [](double a, double b) { return detail::nan_min(a, b); },
+                                 [](double a, double b) { return detail::nan_max(a, b); })
+                    : run_antecedent(r, ws.mu.data(), stack, [&r](double a, double b) { return apply(r.conjunction, a, b); },
+                                 [&r](double a, double b) { return apply(r.disjunction, a, b); });
+            const double degree = r.weight * strength;
+            if (!detail::fires(degree)) continue;
+            for (std::size_t c = r.consequents_begin; c < r.consequents_end; ++c)
+                ws.acts[consequents_[c].output].push_back({consequents_[c].term, degree});
+        }
+        for (std::size_t o = 0; o < out.size(); ++o) {
+            const auto& v = out[o];
+            const auto inferred = detail::infer_output(output_functions_.data() + output_offsets_[o], ws.acts[o].data(),
+                                                       ws.acts[o].size(), v.minimum, v.maximum, v.settings,
+                                                       implication_[o], values[o]);
+            values[o] = inferred.value;
+            ws.fired[o] = inferred.fired;
+        }
+        return {};
+    }
+    /// try_evaluate(crisp, values, ws).value().
+    void evaluate(std::span<const double> crisp, std::span<double> values, workspace& ws) const {
+        try_evaluate(crisp, values, ws).value();
+    }
+
+private:
+    struct validated {};
+    /// Flattens a spec that try_validate accepted.
+    runtime_engine(engine spec, validated) : spec_(std::move(spec)) {
         std::size_t n = 0;
         for (const auto& v : spec_.inputs) {
             input_offsets_.push_back(n);
@@ -193,74 +306,6 @@ public:
         }
     }
 
-    const engine& spec() const { return spec_; }
-    std::size_t input_count() const { return spec_.inputs.size(); }
-    std::size_t output_count() const { return spec_.outputs.size(); }
-
-    std::vector<double> evaluate(std::span<const double> crisp) const {
-        workspace ws;
-        std::vector<double> values(spec_.outputs.size(), detail::nan);
-        evaluate(crisp, values, ws);
-        return values;
-    }
-
-    /// Evaluates into `values` (one per output). On entry `values` holds the previous results,
-    /// used by outputs with lock_previous when no rule fires (NaN: none); ws.fired tells which
-    /// outputs had a rule fire. NaN inputs, a wrong input count and, for out_of_range::error,
-    /// values outside the range throw vigil::error.
-    void evaluate(std::span<const double> crisp, std::span<double> values, workspace& ws) const {
-        const auto& in = spec_.inputs;
-        const auto& out = spec_.outputs;
-        if (crisp.size() != in.size())
-            fail("fuzzy engine '" + spec_.name + "': got " + std::to_string(crisp.size()) + " inputs, expected " +
-                 std::to_string(in.size()));
-        if (values.size() != out.size())
-            fail("fuzzy engine '" + spec_.name + "': got room for " + std::to_string(values.size()) +
-                 " outputs, expected " + std::to_string(out.size()));
-        ws.mu.resize(input_functions_.size());
-        ws.stack.resize(depth_ + 1);
-        ws.acts.resize(out.size());
-        ws.fired.assign(out.size(), false);
-        // Fuzzification.
-        for (std::size_t i = 0; i < in.size(); ++i) {
-            const auto& v = in[i];
-            double x = crisp[i];
-            if (detail::is_nan(x)) fail("fuzzy engine: input '" + v.name + "' is NaN, expected a number");
-            if (x < v.minimum || x > v.maximum) {
-                if (v.range_policy == out_of_range::error)
-                    fail("fuzzy engine: input '" + v.name + "' = " + std::to_string(x) + " is outside its range [" +
-                         std::to_string(v.minimum) + ", " + std::to_string(v.maximum) + "]");
-                if (v.range_policy == out_of_range::clamp) x = x < v.minimum ? v.minimum : v.maximum;
-            }
-            const std::size_t first = input_offsets_[i], last = first + v.terms.size();
-            for (std::size_t t = first; t < last; ++t) ws.mu[t] = input_functions_[t](x);
-        }
-        // Firing (Eq. 8.17) in rule order, as fuzzylite's General activation.
-        for (auto& a : ws.acts) a.clear();
-        double* stack = ws.stack.data();
-        for (const auto& r : rules_) {
-            const double strength =
-                r.conjunction == t_norm::minimum && r.disjunction == s_norm::maximum  // the book's operators
-                    ? run_antecedent(r, ws.mu.data(), stack, [](double a, double b) { return detail::nan_min(a, b); },
-                                 [](double a, double b) { return detail::nan_max(a, b); })
-                    : run_antecedent(r, ws.mu.data(), stack, [&r](double a, double b) { return apply(r.conjunction, a, b); },
-                                 [&r](double a, double b) { return apply(r.disjunction, a, b); });
-            const double degree = r.weight * strength;
-            if (!detail::fires(degree)) continue;
-            for (std::size_t c = r.consequents_begin; c < r.consequents_end; ++c)
-                ws.acts[consequents_[c].output].push_back({consequents_[c].term, degree});
-        }
-        for (std::size_t o = 0; o < out.size(); ++o) {
-            const auto& v = out[o];
-            const auto result = detail::infer_output(output_functions_.data() + output_offsets_[o], ws.acts[o].data(),
-                                                     ws.acts[o].size(), v.minimum, v.maximum, v.settings,
-                                                     implication_[o], values[o]);
-            values[o] = result.value;
-            ws.fired[o] = result.fired;
-        }
-    }
-
-private:
     struct flat_node {
         rule_spec::op kind;
         std::size_t index;
@@ -306,6 +351,11 @@ private:
     std::size_t depth_ = 0;
 };
 
-inline std::vector<double> engine::evaluate(std::span<const double> crisp) const { return runtime_engine(*this).evaluate(crisp); }
+inline result<std::vector<double>> engine::try_evaluate(std::span<const double> crisp) const {
+    auto compiled = runtime_engine::try_make(*this);
+    if (!compiled) return compiled.error();
+    return compiled->try_evaluate(crisp);
+}
+inline std::vector<double> engine::evaluate(std::span<const double> crisp) const { return try_evaluate(crisp).value(); }
 
 }  // namespace vigil::inline VIGIL_ABI::fuzzy

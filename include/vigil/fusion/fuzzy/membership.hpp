@@ -5,8 +5,11 @@
 // sets only). A NaN argument gives NaN. Comparisons inside piecewise shapes use fuzzylite 6's
 // tolerance (`comparison_tolerance`, 1e-6): a point closer than that to a corner counts as the
 // corner, so values agree with fuzzylite's terms of the same name to the last bit at run time.
-// Invalid parameters (a > b in a triangle, a zero standard deviation, NaN) throw vigil::error;
-// inside a constant expression that is a compile error.
+// Invalid parameters (a > b in a triangle, a zero standard deviation, NaN) are a broken
+// precondition of the factories, whose arguments are written in code: they fail (vigil::fail:
+// throw vigil::error, or the failure handler without exceptions); inside a constant expression
+// that is a compile error. Parameters read from data (FLL) are checked first by the same test,
+// detail::parameter_error, and reported as an error result.
 #pragma once
 
 #include <initializer_list>
@@ -246,18 +249,66 @@ private:
 };
 
 namespace detail {
-constexpr void require(bool ok, const char* message) {
-    if (!ok) fail(message);
+/// Why `f`'s parameters make no membership function of its shape, or nullptr when they do: the one
+/// check behind the factories below (which fail with it) and the FLL reader and engine::validate
+/// (which return it as an error). The shape's own condition comes first, then NaN, then the height.
+constexpr const char* parameter_error(const membership_function& f) {
+    const double* p = f.p;
+    const char* shape_error = nullptr;
+    switch (f.kind) {
+        case shape::triangle:
+            if (!(p[0] <= p[1] && p[1] <= p[2])) shape_error = "fuzzy triangle: expected vertices a <= b <= c";
+            break;
+        case shape::trapezoid:
+            if (!(p[0] <= p[1] && p[1] <= p[2] && p[2] <= p[3]))
+                shape_error = "fuzzy trapezoid: expected vertices a <= b <= c <= d";
+            break;
+        case shape::left_trapezoid:
+            if (!(p[0] < p[1])) shape_error = "fuzzy left_trapezoid: expected plateau_end < foot";
+            break;
+        case shape::right_trapezoid:
+            if (!(p[0] < p[1])) shape_error = "fuzzy right_trapezoid: expected foot < plateau_start";
+            break;
+        case shape::rectangle:
+            if (!(p[0] <= p[1])) shape_error = "fuzzy rectangle: expected start <= end";
+            break;
+        case shape::singleton:
+            if (!is_finite(p[0])) shape_error = "fuzzy singleton: expected a finite value";
+            break;
+        case shape::gaussian:
+            if (!(p[1] > 0)) shape_error = "fuzzy gaussian: expected standard_deviation > 0";
+            break;
+        case shape::sigmoid:
+            if (!is_finite(p[1])) shape_error = "fuzzy sigmoid: expected a finite slope";
+            break;
+        case shape::bell:
+            if (!(p[1] != 0)) shape_error = "fuzzy bell: expected width != 0";
+            break;
+        case shape::pi_shape:
+            if (!(p[0] <= p[1] && p[1] <= p[2] && p[2] <= p[3]))
+                shape_error = "fuzzy pi_shape: expected bottom_left <= top_left <= top_right <= bottom_right";
+            break;
+        case shape::s_shape:
+            if (!(p[0] <= p[1])) shape_error = "fuzzy s_shape: expected start <= end";
+            break;
+        case shape::z_shape:
+            if (!(p[0] <= p[1])) shape_error = "fuzzy z_shape: expected start <= end";
+            break;
+        case shape::ramp:
+        case shape::sigmoid_difference: break;
+    }
+    if (shape_error) return shape_error;
+    for (double v : {p[0], p[1], p[2], p[3], f.height})
+        if (v != v) return "fuzzy membership function: a parameter is NaN, expected numbers";
+    if (!(f.height >= 0 && f.height <= 1)) return "fuzzy membership function: height must be in [0, 1]";
+    return nullptr;
 }
-constexpr bool no_nan(std::initializer_list<double> v) {
-    for (double x : v)
-        if (x != x) return false;
-    return true;
-}
+/// The factories' parameters are written in code: invalid ones are a broken precondition, so
+/// they fail (throw vigil::error; a compile error in a constant expression).
 constexpr membership_function make(shape k, double a, double b = 0, double c = 0, double d = 0, double height = 1) {
-    require(no_nan({a, b, c, d, height}), "fuzzy membership function: a parameter is NaN, expected numbers");
-    require(height >= 0 && height <= 1, "fuzzy membership function: height must be in [0, 1]");
-    return membership_function{k, {a, b, c, d}, height};
+    const membership_function f{k, {a, b, c, d}, height};
+    if (const char* why = parameter_error(f)) fail(why);
+    return f;
 }
 }  // namespace detail
 
@@ -266,24 +317,20 @@ constexpr membership_function make(shape k, double a, double b = 0, double c = 0
 /// singleton with fuzzylite's tolerance: 1 within 1e-6 of b, 0 elsewhere. a may be -inf and c
 /// +inf (then the slope on that side is 1 everywhere).
 constexpr membership_function triangle(double a, double b, double c, double height = 1) {
-    detail::require(a <= b && b <= c, "fuzzy triangle: expected vertices a <= b <= c");
     return detail::make(shape::triangle, a, b, c, 0, height);
 }
 /// Trapezoid: 0 left of a, rising to 1 at b, 1 up to c, falling to 0 at d. Needs a <= b <= c <= d.
 constexpr membership_function trapezoid(double a, double b, double c, double d, double height = 1) {
-    detail::require(a <= b && b <= c && c <= d, "fuzzy trapezoid: expected vertices a <= b <= c <= d");
     return detail::make(shape::trapezoid, a, b, c, d, height);
 }
 /// Left trapezoid, the left shoulder of Eq. 8.8 ("very close"): 1 for x <= plateau_end, linear
 /// down to 0 at foot, 0 beyond. Needs plateau_end < foot. (fuzzylite: Ramp foot plateau_end.)
 constexpr membership_function left_trapezoid(double plateau_end, double foot, double height = 1) {
-    detail::require(plateau_end < foot, "fuzzy left_trapezoid: expected plateau_end < foot");
     return detail::make(shape::left_trapezoid, plateau_end, foot, 0, 0, height);
 }
 /// Right trapezoid, the right shoulder of Eq. 8.8 ("very far"): 0 for x <= foot, linear up to 1
 /// at plateau_start, 1 beyond. Needs foot < plateau_start. (fuzzylite: Ramp foot plateau_start.)
 constexpr membership_function right_trapezoid(double foot, double plateau_start, double height = 1) {
-    detail::require(foot < plateau_start, "fuzzy right_trapezoid: expected foot < plateau_start");
     return detail::make(shape::right_trapezoid, foot, plateau_start, 0, 0, height);
 }
 /// Ramp (fuzzylite's): linear from 0 at start to 1 at end; falling when start > end; 0 everywhere
@@ -293,57 +340,48 @@ constexpr membership_function ramp(double start, double end, double height = 1) 
 }
 /// Rectangle: 1 on [start, end], 0 elsewhere. Needs start <= end.
 constexpr membership_function rectangle(double start, double end, double height = 1) {
-    detail::require(start <= end, "fuzzy rectangle: expected start <= end");
     return detail::make(shape::rectangle, start, end, 0, 0, height);
 }
 /// Singleton (Eq. 8.9): 1 exactly at value, 0 elsewhere (boolean inputs: eye closed, yawning...).
 constexpr membership_function singleton(double value, double height = 1) {
-    detail::require(detail::is_finite(value), "fuzzy singleton: expected a finite value");
     return detail::make(shape::singleton, value, 0, 0, 0, height);
 }
 /// Gaussian (Eq. 8.4): exp(-(x - mean)^2 / (2 standard_deviation^2)). The book calls
 /// standard_deviation "sigma, the variance". Needs standard_deviation > 0.
 constexpr membership_function gaussian(double mean, double standard_deviation, double height = 1) {
-    detail::require(standard_deviation > 0, "fuzzy gaussian: expected standard_deviation > 0");
     return detail::make(shape::gaussian, mean, standard_deviation, 0, 0, height);
 }
 /// Sigmoid (fuzzylite's): 1 / (1 + exp(-slope (x - inflection))); increasing for slope > 0.
 constexpr membership_function sigmoid(double inflection, double slope, double height = 1) {
-    detail::require(detail::is_finite(slope), "fuzzy sigmoid: expected a finite slope");
     return detail::make(shape::sigmoid, inflection, slope, 0, 0, height);
 }
 /// Z-sigmoid (Eq. 8.5): 1 / (1 + exp((x - centre) sigma)), decreasing; sigma > 0 is the steepness
 /// (1/sigma is the width of the transition). Stored as sigmoid(centre, -sigma).
 constexpr membership_function z_sigmoid(double centre, double sigma, double height = 1) {
-    detail::require(sigma > 0, "fuzzy z_sigmoid: expected sigma > 0");
+    if (!(sigma > 0)) fail("fuzzy z_sigmoid: expected sigma > 0");
     return sigmoid(centre, -sigma, height);
 }
 /// S-sigmoid (Eq. 8.6): 1 / (1 + exp((-x + centre) sigma)), increasing; sigma > 0.
 constexpr membership_function s_sigmoid(double centre, double sigma, double height = 1) {
-    detail::require(sigma > 0, "fuzzy s_sigmoid: expected sigma > 0");
+    if (!(sigma > 0)) fail("fuzzy s_sigmoid: expected sigma > 0");
     return sigmoid(centre, sigma, height);
 }
 /// Generalised bell: 1 / (1 + |(x - center) / width|^(2 slope)). Needs width != 0.
 constexpr membership_function bell(double center, double width, double slope, double height = 1) {
-    detail::require(width != 0, "fuzzy bell: expected width != 0");
     return detail::make(shape::bell, center, width, slope, 0, height);
 }
 /// Pi-shape: spline S-shape from bottom_left up to top_left, 1 to top_right, spline Z-shape down to
 /// bottom_right (MATLAB pimf). Needs bottom_left <= top_left <= top_right <= bottom_right.
 constexpr membership_function pi_shape(double bottom_left, double top_left, double top_right, double bottom_right,
                                        double height = 1) {
-    detail::require(bottom_left <= top_left && top_left <= top_right && top_right <= bottom_right,
-                    "fuzzy pi_shape: expected bottom_left <= top_left <= top_right <= bottom_right");
     return detail::make(shape::pi_shape, bottom_left, top_left, top_right, bottom_right, height);
 }
 /// Spline S-shape from 0 at start to 1 at end (MATLAB smf). Needs start <= end.
 constexpr membership_function s_shape(double start, double end, double height = 1) {
-    detail::require(start <= end, "fuzzy s_shape: expected start <= end");
     return detail::make(shape::s_shape, start, end, 0, 0, height);
 }
 /// Spline Z-shape from 1 at start to 0 at end (MATLAB zmf). Needs start <= end.
 constexpr membership_function z_shape(double start, double end, double height = 1) {
-    detail::require(start <= end, "fuzzy z_shape: expected start <= end");
     return detail::make(shape::z_shape, start, end, 0, 0, height);
 }
 /// |sigmoid(left, rising) - sigmoid(right, falling)|, fuzzylite's SigmoidDifference (MATLAB

@@ -10,10 +10,12 @@
 namespace vigil::inline VIGIL_ABI::fuzzy {
 
 /// What an input variable does with a crisp value outside [minimum, maximum]. NaN inputs are
-/// always an error (vigil::error naming the variable).
+/// always rejected. A rejected input is bad data: the engines' try_evaluate returns the error
+/// ("fuzzy engine: input 'x' = 10.5 is outside its range [0, 10]", "... is NaN, expected a
+/// number"), evaluate fails with it (throws vigil::error).
 enum class out_of_range : unsigned char {
     clamp,        // use the nearest end of the range (fuzzylite "lock-range: true"); the default
-    error,        // throw vigil::error naming the variable, the value and the range
+    error,        // reject the input: an error naming the variable, the value and the range
     extrapolate,  // evaluate the membership functions at the value as given ("lock-range: false")
 };
 

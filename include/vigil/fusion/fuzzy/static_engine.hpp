@@ -13,12 +13,14 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <tuple>
 #include <type_traits>
 #include <utility>
 
 #include "vigil/core/error.hpp"
 #include "vigil/fusion/fuzzy/detail/inference.hpp"
+#include "vigil/fusion/fuzzy/detail/messages.hpp"
 #include "vigil/fusion/fuzzy/mamdani_operators.hpp"
 #include "vigil/fusion/fuzzy/rule.hpp"
 #include "vigil/fusion/fuzzy/variable.hpp"
@@ -95,6 +97,8 @@ public:
     static constexpr std::size_t input_term_count = (std::size_t{0} + ... + In::term_count);
 
     static_assert(sizeof...(In) > 0 && sizeof...(Out) > 0, "a fuzzy engine needs inputs and outputs");
+    // The rule base's size is part of the type: an empty one is a compile error, not a run-time one.
+    static_assert(rule_count > 0, "fuzzy engine: the rule base is empty, expected at least one rule");
     static_assert(detail::distinct<typename In::tag...>(), "two input variables of the engine have the same tag");
     static_assert(detail::distinct<typename Out::tag...>(), "two output variables of the engine have the same tag");
     static_assert((detail::rule_group_traits<R>::rule_type::antecedent_type::template uses_only<typename In::tag...> &&
@@ -110,42 +114,53 @@ public:
     std::tuple<R...> rule_groups;
     mamdani_operators operators;
 
+    /// Checks what the types cannot: term indices of rules (a term_ref built from a number) within
+    /// their variables, rule weights in [0, 1], output resolutions >= 1. All are written in code, so
+    /// a violation is a broken precondition: fail() (a compile error in a constant expression).
     constexpr static_engine(inputs_t<In...> in, outputs_t<Out...> out, rules_t<R...> r, mamdani_operators ops)
         : input_variables(in.variables), output_variables(out.variables), rule_groups(r.groups), operators(ops) {
-        if (rule_count == 0) fail("fuzzy engine: the rule base is empty, expected at least one rule");
+        std::apply([](const auto&... v) { (check_resolution(v), ...); }, output_variables);
         check_rules(std::index_sequence_for<R...>{});
     }
 
-    /// Evaluates the engine for crisp inputs in the order of inputs(...). NaN inputs and, with
-    /// out_of_range::error, inputs outside their range throw vigil::error.
-    constexpr evaluation<output_count> evaluate(const std::array<double, input_count>& crisp) const {
-        evaluation<output_count> none{};
-        for (auto& v : none.values) v = detail::nan;
-        return evaluate(crisp, none);
-    }
+    // Inputs evaluate() rejects are bad data: NaN, or outside the range under out_of_range::error.
+    // try_evaluate returns their error ("fuzzy engine: input 'x' is NaN, expected a number", "...
+    // input 'x' = 10.5 is outside its range [0, 10]"); evaluate fails with the same one (throws; a
+    // compile error in a constant expression). evaluate is not try_evaluate(...).value() because
+    // it is constexpr and vigil::result is not a literal type: both check by rejected_input() and
+    // word the error by input_error(), so they cannot differ.
 
+    /// Evaluates the engine for crisp inputs in the order of inputs(...).
+    constexpr evaluation<output_count> evaluate(const std::array<double, input_count>& crisp) const {
+        return evaluate(crisp, no_previous());
+    }
     /// As evaluate(crisp), with the previous result for outputs that lock their previous value.
     constexpr evaluation<output_count> evaluate(const std::array<double, input_count>& crisp,
                                                 const evaluation<output_count>& previous) const {
-        context ctx{};
-        ctx.conjunction = operators.conjunction;
-        ctx.disjunction = operators.disjunction;
-        fuzzify(crisp, ctx, std::index_sequence_for<In...>{});
-        std::array<std::array<detail::activation, rule_count>, output_count> acts{};
-        std::array<std::size_t, output_count> counts{};
-        fire(ctx, acts, counts, std::index_sequence_for<R...>{});
-        evaluation<output_count> result{};
-        defuzzify_all(acts, counts, previous, result, std::index_sequence_for<Out...>{});
-        return result;
+        if (const std::size_t i = rejected_input(crisp); i < input_count) fail(input_error(i, crisp[i]));
+        return evaluate_accepted(crisp, previous);
+    }
+    /// evaluate(crisp), or the error of the first rejected input.
+    result<evaluation<output_count>> try_evaluate(const std::array<double, input_count>& crisp) const {
+        return try_evaluate(crisp, no_previous());
+    }
+    /// evaluate(crisp, previous), or the error of the first rejected input.
+    result<evaluation<output_count>> try_evaluate(const std::array<double, input_count>& crisp,
+                                                  const evaluation<output_count>& previous) const {
+        if (const std::size_t i = rejected_input(crisp); i < input_count) return input_error(i, crisp[i]);
+        return evaluate_accepted(crisp, previous);
     }
 
-    /// The degree of every rule (weight x antecedent), in rule order, for crisp inputs.
+    /// The degree of every rule (weight x antecedent), in rule order, for crisp inputs; rejects the
+    /// inputs evaluate() rejects, in the same way.
     constexpr std::array<double, rule_count> rule_degrees(const std::array<double, input_count>& crisp) const {
-        context ctx{};
-        ctx.conjunction = operators.conjunction;
-        ctx.disjunction = operators.disjunction;
-        fuzzify(crisp, ctx, std::index_sequence_for<In...>{});
-        return degrees_for(ctx);
+        if (const std::size_t i = rejected_input(crisp); i < input_count) fail(input_error(i, crisp[i]));
+        return degrees_for(fuzzified(crisp));
+    }
+    /// rule_degrees(crisp), or the error of the first rejected input.
+    result<std::array<double, rule_count>> try_rule_degrees(const std::array<double, input_count>& crisp) const {
+        if (const std::size_t i = rejected_input(crisp); i < input_count) return input_error(i, crisp[i]);
+        return degrees_for(fuzzified(crisp));
     }
 
     /// Counts the combinations of input terms (one term per input: prod N_k of them, 3,240 for
@@ -200,6 +215,76 @@ private:
         }
     };
 
+    static constexpr evaluation<output_count> no_previous() {
+        evaluation<output_count> none{};
+        for (auto& v : none.values) v = detail::nan;
+        return none;
+    }
+
+    /// The index of the first input evaluate() rejects (detail::rejected), or input_count.
+    constexpr std::size_t rejected_input(const std::array<double, input_count>& crisp) const {
+        const auto rejects = std::apply(
+            [&](const auto&... v) {
+                std::size_t k = 0;  // a braced list is evaluated left to right: v is input k
+                return std::array<bool, input_count>{detail::rejected(crisp[k++], v.minimum, v.maximum, v.range_policy)...};
+            },
+            input_variables);
+        for (std::size_t i = 0; i < input_count; ++i)
+            if (rejects[i]) return i;
+        return input_count;
+    }
+    /// The error of input i rejected at x (not constexpr: reaching it in a constant expression is
+    /// the compile error).
+    vigil::error input_error(std::size_t i, double x) const {
+        return std::apply(
+            [&](const auto&... v) {
+                const std::array<std::string_view, input_count> names{v.name...};
+                const std::array<double, input_count> lo{v.minimum...}, hi{v.maximum...};
+                return detail::input_error(names[i], x, lo[i], hi[i]);
+            },
+            input_variables);
+    }
+
+    /// Evaluates inputs that rejected_input() accepted.
+    constexpr evaluation<output_count> evaluate_accepted(const std::array<double, input_count>& crisp,
+                                                         const evaluation<output_count>& previous) const {
+        const context ctx = fuzzified(crisp);
+        std::array<std::array<detail::activation, rule_count>, output_count> acts{};
+        std::array<std::size_t, output_count> counts{};
+        fire(ctx, acts, counts, std::index_sequence_for<R...>{});
+        evaluation<output_count> out{};
+        defuzzify_all(acts, counts, previous, out, std::index_sequence_for<Out...>{});
+        return out;
+    }
+
+    /// The membership degrees of accepted inputs, with the engine's operators.
+    constexpr context fuzzified(const std::array<double, input_count>& crisp) const {
+        context ctx{};
+        ctx.conjunction = operators.conjunction;
+        ctx.disjunction = operators.disjunction;
+        fuzzify(crisp, ctx, std::index_sequence_for<In...>{});
+        return ctx;
+    }
+
+    /// A context that evaluates a rule's antecedent only to see its propositions: each records
+    /// whether its term index is within its variable's terms.
+    struct term_check {
+        bool* ok;
+        t_norm conjunction = t_norm::minimum;
+        s_norm disjunction = s_norm::maximum;
+        template <class Tag>
+        constexpr double membership(std::size_t term) const {
+            constexpr std::array<std::size_t, input_count> sizes{In::term_count...};
+            if (term >= sizes[input_index<Tag>]) *ok = false;
+            return 0.0;
+        }
+    };
+
+    template <class Variable>
+    static constexpr void check_resolution(const Variable& v) {
+        if (v.settings.defuzzification.resolution < 1)
+            fail("fuzzy engine: output '" + std::string(v.name) + "' has a resolution below 1");
+    }
     template <std::size_t... G>
     constexpr void check_rules(std::index_sequence<G...>) const {
         (check_group<G>(), ...);
@@ -211,6 +296,9 @@ private:
         constexpr std::size_t o = output_index<typename rule_type::output_tag>;
         const auto* first = traits::begin(std::get<G>(rule_groups));
         for (std::size_t i = 0; i < traits::size; ++i) {
+            bool terms_exist = true;
+            (void)first[i].condition(term_check{&terms_exist});
+            if (!terms_exist) fail("fuzzy engine: a rule's antecedent names a term the input variable does not have");
             if (first[i].term >= std::tuple_element_t<o, std::tuple<Out...>>::term_count)
                 fail("fuzzy engine: a rule's consequent names a term the output variable does not have");
             if (!(first[i].weight >= 0.0 && first[i].weight <= 1.0)) fail("fuzzy engine: a rule weight is not in [0, 1]");
@@ -225,12 +313,7 @@ private:
     constexpr void fuzzify_one(double x, context& ctx) const {
         using variable_type = std::tuple_element_t<I, std::tuple<In...>>;
         const auto& v = std::get<I>(input_variables);
-        if (detail::is_nan(x)) fail(std::string("fuzzy engine: input '") + std::string(v.name) + "' is NaN, expected a number");
-        if (x < v.minimum || x > v.maximum) {
-            if (v.range_policy == out_of_range::error)
-                fail(std::string("fuzzy engine: input '") + std::string(v.name) + "' is outside its range");
-            if (v.range_policy == out_of_range::clamp) x = x < v.minimum ? v.minimum : v.maximum;
-        }
+        x = detail::fuzzified_at(x, v.minimum, v.maximum, v.range_policy);
         for (std::size_t t = 0; t < variable_type::term_count; ++t) ctx.mu[offsets[I] + t] = v.terms[t].function(x);
     }
 
@@ -290,8 +373,9 @@ private:
     }
 };
 
-/// Builds a compile-time Mamdani engine. Throws (a compile error in constexpr) for an empty rule
-/// base, a consequent term index out of range or a weight outside [0, 1].
+/// Builds a compile-time Mamdani engine. An empty rule base does not compile; a term index out of
+/// range, a weight outside [0, 1] or a resolution below 1 fail (throw vigil::error; a compile
+/// error in constexpr): they are written in code, broken preconditions.
 template <class... In, class... Out, class... R>
 constexpr auto mamdani(inputs_t<In...> in, outputs_t<Out...> out, rules_t<R...> r, mamdani_operators ops = {}) {
     return static_engine<inputs_t<In...>, outputs_t<Out...>, rules_t<R...>>(in, out, r, ops);

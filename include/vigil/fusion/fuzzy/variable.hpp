@@ -14,6 +14,7 @@
 
 #include "vigil/core/error.hpp"
 #include "vigil/fusion/fuzzy/detail/math.hpp"
+#include "vigil/fusion/fuzzy/detail/messages.hpp"
 #include "vigil/fusion/fuzzy/membership.hpp"
 #include "vigil/fusion/fuzzy/output_settings.hpp"
 #include "vigil/fusion/fuzzy/rule.hpp"
@@ -27,6 +28,8 @@ struct term_ref {
 };
 
 namespace detail {
+/// A compile-time variable is written in code: a name, range or term list it cannot have is a
+/// broken precondition and fails (a compile error in constexpr).
 template <std::size_t N>
 constexpr void check_variable(std::string_view name, double minimum, double maximum, const std::array<term, N>& terms) {
     if (name.empty()) fail("fuzzy variable: expected a non-empty name");
@@ -38,11 +41,19 @@ constexpr void check_variable(std::string_view name, double minimum, double maxi
             if (terms[i].name == terms[j].name) fail("fuzzy variable: two terms have the same name");
     }
 }
+/// Fails for a term name the variable lacks, naming the variable, the name and the valid ones.
+/// Not constexpr: reaching it in a constant expression is the compile error, and the compiler's
+/// message names this function.
 template <std::size_t N>
-constexpr std::size_t find_term(const std::array<term, N>& terms, std::string_view name) {
+[[noreturn]] void unknown_term(std::string_view variable, std::string_view name, const std::array<term, N>& terms) {
+    fail("fuzzy variable " + in_quotes(variable) + ": unknown term " + in_quotes(name) +
+         " (expected one of: " + name_list(terms) + ")");
+}
+template <std::size_t N>
+constexpr std::size_t find_term(std::string_view variable, const std::array<term, N>& terms, std::string_view name) {
     for (std::size_t i = 0; i < N; ++i)
         if (terms[i].name == name) return i;
-    fail("fuzzy variable: no term of that name");
+    unknown_term(variable, name, terms);
 }
 
 /// What input and output variables share: a name, the crisp range [minimum, maximum] and N terms
@@ -56,8 +67,10 @@ struct variable_base {
     double maximum;
     std::array<term, N> terms;
 
-    /// The term called `term_name`; throws (a compile error in constexpr) when there is none.
-    constexpr term_ref<Tag> operator[](std::string_view term_name) const { return {find_term(terms, term_name)}; }
+    /// The term called `term_name`. Term names are written in code (rules are), so a name the
+    /// variable lacks is a broken precondition: it fails with "fuzzy variable 'yaw': unknown term
+    /// 'lft' (expected one of: left, centre, right)" (throws; a compile error in constexpr).
+    constexpr term_ref<Tag> operator[](std::string_view term_name) const { return {find_term(name, terms, term_name)}; }
 };
 }  // namespace detail
 

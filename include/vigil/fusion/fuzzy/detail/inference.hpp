@@ -22,6 +22,19 @@ struct activation {
 /// fuzzylite fires a rule when its degree exceeds 0 by more than the comparison tolerance.
 constexpr bool fires(double degree) { return greater(degree, 0.0, comparison_tolerance); }
 
+/// Whether an engine rejects crisp input `x` of a variable with range [minimum, maximum]: NaN
+/// always, a value outside the range under out_of_range::error. Both engines check every input so
+/// before fuzzifying any, and word the error by detail::input_error (messages.hpp).
+constexpr bool rejected(double x, double minimum, double maximum, out_of_range policy) {
+    return is_nan(x) || (policy == out_of_range::error && (x < minimum || x > maximum));
+}
+
+/// The value an accepted input is fuzzified at: clamped to the range under out_of_range::clamp.
+constexpr double fuzzified_at(double x, double minimum, double maximum, out_of_range policy) {
+    if (policy == out_of_range::clamp && (x < minimum || x > maximum)) return x < minimum ? minimum : maximum;
+    return x;
+}
+
 /// Whether max-aggregation of rule-by-rule implications equals implication with the largest
 /// degree per term: true for minimum, product and bounded difference (monotone, exact in
 /// floating point), so those engines aggregate one clipped set per term, not one per rule.
