@@ -1,18 +1,23 @@
 // Engines on bad and edge input: NaN inputs, out-of-range policies, no rule fired, zero-width
-// triangles, empty rule bases, wrong sizes — and hand-computed Larsen (product) and
-// probabilistic-sum results.
+// triangles, empty rule bases, wrong sizes, the try_ forms beside the throwing ones — and
+// hand-computed Larsen (product) and probabilistic-sum results.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 #include <vigil/fusion/fuzzy/collision_risk.hpp>
 #include <vigil/fusion/fuzzy/fll.hpp>
 #include <vigil/fusion/fuzzy/static_engine.hpp>
 #include <vigil/fusion/fuzzy/to_engine.hpp>
 
+#include "error_forms.hpp"
+
 namespace fz = vigil::fuzzy;
 namespace cr = vigil::fuzzy::collision_risk;
 using Catch::Matchers::Contains;
+using vigil_test::check_same_error;
 
 namespace {
 struct x_tag;
@@ -40,7 +45,7 @@ TEST_CASE("fuzzy engine: out-of-range inputs clamp, error or extrapolate as chos
     CHECK(std::isnan(clamped[0]));  // the default default_value, as fuzzylite's "default: nan"
     // x = 12 clamps to 10: nothing fires either; with extrapolation neither (terms are 0 there).
     const auto strict = fz::mamdani(fz::inputs(x_in.with(fz::out_of_range::error)), fz::outputs(y_out), rules);
-    CHECK_THROWS_WITH(strict.evaluate({10.5}), Contains("input 'x' is outside its range"));
+    CHECK_THROWS_WITH(strict.evaluate({10.5}), Contains("input 'x' = 10.5 is outside its range [0, 10]"));
     CHECK_NOTHROW(strict.evaluate({10.0}));
     // A term reaching past the range tells clamp from extrapolate: ramp(0, 20) at 15 is 0.75, at the
     // clamped 10 it is 0.5.
@@ -102,11 +107,17 @@ TEST_CASE("fuzzy engine: invalid membership functions and engines are errors") {
     CHECK_THROWS_WITH(fz::input<x_tag>("x", 1, 1, fz::term{"a", fz::ramp(0, 1)}), Contains("minimum < maximum"));
     CHECK_THROWS_WITH(fz::input<x_tag>("x", 0, 1, fz::term{"a", fz::ramp(0, 1)}, fz::term{"a", fz::ramp(1, 0)}),
                       Contains("two terms have the same name"));
-    CHECK_THROWS_WITH(x_in["c"], Contains("no term of that name"));
+    // A misspelt term names the variable, the name and the valid ones (as the FLL reader does).
+    CHECK_THROWS_WITH(x_in["c"], "fuzzy variable 'x': unknown term 'c' (expected one of: a, b, point)");
     CHECK_THROWS_WITH(fz::if_(x_in.is(x_in["a"])).then(y_out.is(y_out["lo"])).with(1.5), Contains("weight in [0, 1]"));
-    CHECK_THROWS_WITH(fz::mamdani(fz::inputs(x_in), fz::outputs(y_out), fz::rules()), Contains("the rule base is empty"));
-    CHECK_THROWS_WITH(fz::mamdani(fz::inputs(x_in), fz::outputs(y_out.with(fz::centroid(0))), rules).evaluate({2}),
-                      Contains("resolution must be at least 1"));
+    // (An empty compile-time rule base does not compile: tests/compile_fail/fuzzy_empty_rule_base.cpp.)
+    // A resolution below 1 or a term index beyond the variable's terms fail when the engine is built.
+    CHECK_THROWS_WITH(fz::mamdani(fz::inputs(x_in), fz::outputs(y_out.with(fz::centroid(0))), rules),
+                      "fuzzy engine: output 'y' has a resolution below 1");
+    CHECK_THROWS_WITH(fz::mamdani(fz::inputs(x_in), fz::outputs(y_out), fz::rules(fz::if_(x_in.is({3})).then(y_out.is({0})))),
+                      "fuzzy engine: a rule's antecedent names a term the input variable does not have");
+    CHECK_THROWS_WITH(fz::mamdani(fz::inputs(x_in), fz::outputs(y_out), fz::rules(fz::if_(x_in.is({0})).then(y_out.is({2})))),
+                      "fuzzy engine: a rule's consequent names a term the output variable does not have");
     // A run-time engine built by hand with no rules.
     fz::engine empty;
     empty.name = "empty";
@@ -137,4 +148,116 @@ TEST_CASE("fuzzy engine: Larsen product implication and probabilistic-sum aggreg
     // With maximum aggregation the duplicate changes nothing.
     CHECK(fz::mamdani(fz::inputs(x_in), fz::outputs(y_out.with(fz::centroid(4))), twice).evaluate({2.5})[0] ==
           fz::mamdani(fz::inputs(x_in), fz::outputs(y_out.with(fz::centroid(4))), rules).evaluate({2.5})[0]);
+}
+
+TEST_CASE("fuzzy engine: the compile-time engine's try_ forms return the errors evaluate throws") {
+    const auto strict = fz::mamdani(fz::inputs(x_in.with(fz::out_of_range::error)), fz::outputs(y_out), rules);
+    const std::array<double, 1> nan_input{std::nan("")}, outside{10.5};
+    const std::string nan_message = "fuzzy engine: input 'x' is NaN, expected a number";
+    const std::string range_message = "fuzzy engine: input 'x' = 10.5 is outside its range [0, 10]";
+    check_same_error([&] { return engine.try_evaluate(nan_input); }, [&] { return engine.evaluate(nan_input); }, nan_message);
+    check_same_error([&] { return strict.try_evaluate(outside); }, [&] { return strict.evaluate(outside); }, range_message);
+    check_same_error([&] { return strict.try_evaluate(outside, engine.evaluate({2})); },
+                     [&] { return strict.evaluate(outside, engine.evaluate({2})); }, range_message);
+    check_same_error([&] { return strict.try_rule_degrees(outside); }, [&] { return strict.rule_degrees(outside); },
+                     range_message);
+    // Valid inputs: the same values as the throwing forms (0.65625 at x = 5 is computed by hand above).
+    const auto at_5 = engine.try_evaluate({5});
+    REQUIRE(at_5.has_value());
+    CHECK(at_5->values[0] == 0.65625);
+    CHECK(at_5->fired == engine.evaluate({5}).fired);
+    const auto degrees = strict.try_rule_degrees({2.5});
+    REQUIRE(degrees.has_value());
+    CHECK(*degrees == strict.rule_degrees({2.5}));
+    CHECK((*degrees)[0] == 0.5);  // "a" = triangle(1, 2, 3) at 2.5
+}
+
+namespace {
+/// A valid one-rule run-time engine to break in one place per check.
+fz::engine small_engine() {
+    fz::engine e;
+    e.name = "small";
+    e.inputs.push_back({"x", 0, 1, {{"a", fz::ramp(0, 1)}}, fz::out_of_range::error});
+    e.outputs.push_back({"y", 0, 1, {{"b", fz::ramp(0, 1)}}, {}});
+    e.rule_blocks.push_back({});
+    e.rule_blocks[0].rules.push_back({{{fz::rule_spec::op::proposition, 0, 0}}, {{0, 0}}, 1.0});
+    return e;
+}
+}  // namespace
+
+TEST_CASE("fuzzy engine: runtime_engine::try_make and engine::try_validate return the errors the constructor throws") {
+    struct broken {
+        fz::engine spec;
+        std::string message;
+    };
+    std::vector<broken> cases;
+    auto e = small_engine();
+    e.inputs.clear();
+    cases.push_back({e, "fuzzy engine 'small': no input variables"});
+    e = small_engine();
+    e.rule_blocks[0].rules.clear();
+    cases.push_back({e, "fuzzy engine 'small': the rule base is empty, expected at least one rule"});
+    e = small_engine();
+    e.rule_blocks[0].rules[0].antecedent[0].term = 3;
+    cases.push_back({e, "fuzzy engine: a rule names an input term that does not exist"});
+    e = small_engine();
+    e.rule_blocks[0].rules[0].weight = 2;
+    cases.push_back({e, "fuzzy engine: a rule weight is not in [0, 1]"});
+    e = small_engine();
+    e.inputs[0].terms[0].function = {fz::shape::triangle, {2, 1, 3, 0}, 1};  // bypasses the factory's check
+    cases.push_back({e, "fuzzy engine: input 'x' term 'a': fuzzy triangle: expected vertices a <= b <= c"});
+    e = small_engine();
+    e.outputs[0].settings.defuzzification.resolution = 0;
+    cases.push_back({e, "fuzzy engine: output 'y' has a resolution below 1"});
+    for (const auto& c : cases) {
+        INFO(c.message);
+        check_same_error([&] { return c.spec.try_validate(); }, [&] { c.spec.validate(); return 0; }, c.message);
+        check_same_error([&] { return fz::runtime_engine::try_make(c.spec); }, [&] { return fz::runtime_engine(c.spec); },
+                         c.message);
+        check_same_error([&] { return c.spec.try_evaluate(std::vector<double>{0.5}); },
+                         [&] { return c.spec.evaluate(std::vector<double>{0.5}); }, c.message);
+    }
+    // A valid spec: the same engine both ways. y = b(x) = x clipped at degree a(0.5) = 0.5; the
+    // centroid of min(x, 0.5) over samples 0.005 ... 0.995 (by hand below).
+    const auto made = fz::runtime_engine::try_make(small_engine());
+    REQUIRE(made.has_value());
+    double num = 0, den = 0;
+    for (int i = 0; i < 100; ++i) {
+        const double x = 0.005 + 0.01 * i, mu = x < 0.5 ? x : 0.5;
+        num += x * mu;
+        den += mu;
+    }
+    CHECK(made->evaluate(std::vector<double>{0.5})[0] == Approx(num / den).epsilon(1e-12));
+    CHECK(made->evaluate(std::vector<double>{0.5}) == fz::runtime_engine(small_engine()).evaluate(std::vector<double>{0.5}));
+}
+
+TEST_CASE("fuzzy engine: the run-time engine's try_evaluate returns input errors and leaves its outputs alone") {
+    const fz::runtime_engine e(small_engine());  // x uses out_of_range::error
+    const std::vector<double> outside{1.5}, nan_input{std::nan("")};
+    check_same_error([&] { return e.try_evaluate(outside); }, [&] { return e.evaluate(outside); },
+                     "fuzzy engine: input 'x' = 1.5 is outside its range [0, 1]");
+    check_same_error([&] { return e.try_evaluate(nan_input); }, [&] { return e.evaluate(nan_input); },
+                     "fuzzy engine: input 'x' is NaN, expected a number");
+    // The workspace form: the previous values stay as they were on an error.
+    fz::runtime_engine::workspace ws;
+    std::vector<double> values{0.25};
+    const auto r = e.try_evaluate(outside, values, ws);
+    CHECK(vigil_test::message_of(r) == "fuzzy engine: input 'x' = 1.5 is outside its range [0, 1]");
+    CHECK(values[0] == 0.25);
+    REQUIRE(e.try_evaluate(std::vector<double>{0.5}, values, ws).has_value());
+    CHECK(values == e.evaluate(std::vector<double>{0.5}));
+    CHECK(ws.fired[0]);
+    // A wrong input count is a broken precondition (sized by input_count()): it fails, also in the try_ form.
+    CHECK_THROWS_WITH(e.try_evaluate(std::vector<double>{0.5, 0.5}), "fuzzy engine 'small': got 2 inputs, expected 1");
+}
+
+TEST_CASE("fuzzy engine: try_input_index names the engine, the missing variable and the ones it has") {
+    const auto e = fz::to_engine(cr::three_input_engine, "risk45");
+    check_same_error([&] { return e.try_input_index("speed"); }, [&] { return e.input_index("speed"); },
+                     "fuzzy engine 'risk45': no input variable 'speed' (expected one of: yaw, distance, angle)");
+    check_same_error([&] { return e.try_output_index("yaw"); }, [&] { return e.output_index("yaw"); },
+                     "fuzzy engine 'risk45': no output variable 'yaw' (expected one of: risk)");
+    CHECK(e.try_input_index("angle").value() == 2);
+    CHECK(e.input_index("angle") == 2);
+    CHECK(e.try_output_index("risk").value() == 0);
 }

@@ -14,6 +14,7 @@
 #include <vigil/fusion/fuzzy/fll.hpp>
 #include <vigil/fusion/fuzzy/to_engine.hpp>
 
+#include "fuzzy_reference.hpp"
 #include "fuzzylite_peer.hpp"
 #include "test_data.hpp"
 
@@ -39,6 +40,21 @@ std::vector<double> grid(double lo, double hi, int n) {
 }
 
 }  // namespace
+
+TEST_CASE("fuzzy vs fuzzylite: fuzzylite's stored outputs at the book's inputs, both engines, both forms") {
+    // The values of fuzzy_reference.hpp, checked against fuzzylite itself below when it is installed.
+    const auto runtime = fz::runtime_engine(fz::parse_fll(fz::to_fll(fz::to_engine(cr::three_input_engine))));
+    for (const auto& [in, reference] : vigil_test::book_risk_points) {
+        CHECK(agree(cr::three_input_engine.evaluate(in)[0], reference, 1e-12));
+        CHECK(agree(runtime.evaluate(in)[0], reference, 1e-12));
+        const auto tried = cr::three_input_engine.try_evaluate(in);
+        REQUIRE(tried.has_value());
+        CHECK(tried->values == cr::three_input_engine.evaluate(in).values);  // the try_ form, bit for bit
+        const auto tried_runtime = runtime.try_evaluate(in);
+        REQUIRE(tried_runtime.has_value());
+        CHECK(*tried_runtime == runtime.evaluate(in));
+    }
+}
 
 #if VIGIL_HAVE_FUZZYLITE
 
@@ -77,12 +93,12 @@ TEST_CASE("fuzzy vs fuzzylite: the 45-rule engine of Sect. 8.6, every defuzzifie
 
 TEST_CASE("fuzzy vs fuzzylite: the book's sample input of Fig. 8.3 and the Sect. 8.6 scenario points") {
     vigil_test::fuzzylite_engine peer(fz::to_fll(fz::to_engine(cr::three_input_engine)));
-    for (const auto& in : {std::array<double, 3>{11.3, 54.4, -49.5}, std::array<double, 3>{-30, 7, -42},
-                           std::array<double, 3>{40, 7, 0}}) {
+    for (const auto& [in, reference] : vigil_test::book_risk_points) {
         const double ours = cr::three_input_engine.evaluate(in)[0];
         const double theirs = peer.evaluate({in[0], in[1], in[2]})[0];
         INFO("yaw " << in[0] << " distance " << in[1] << " angle " << in[2] << ": vigil " << ours << " fuzzylite " << theirs);
         CHECK(agree(ours, theirs, 1e-12));
+        CHECK(agree(theirs, reference, 1e-12));  // the stored values (fuzzy_reference.hpp) are fuzzylite's
     }
 }
 

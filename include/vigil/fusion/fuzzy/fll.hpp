@@ -32,7 +32,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -40,6 +39,7 @@
 
 #include "vigil/core/error.hpp"
 #include "vigil/core/file.hpp"
+#include "vigil/fusion/fuzzy/detail/messages.hpp"
 #include "vigil/fusion/fuzzy/engine.hpp"
 
 namespace vigil::inline VIGIL_ABI::fuzzy {
@@ -51,11 +51,13 @@ struct fll_token {
     std::size_t column;  // 1-based
 };
 
+/// The FLL reader. Every step returns a result and the first error returns from parse(), so it
+/// works the same with and without exceptions; the messages name source, line and column.
 class fll_reader {
 public:
     fll_reader(std::string_view text, std::string source) : text_(text), source_(std::move(source)) {}
 
-    engine parse() {
+    result<engine> parse() {
         engine e;
         std::size_t pos = 0;
         section current = section::none;
@@ -71,26 +73,26 @@ public:
             const std::size_t first = line.find_first_not_of(" \t");
             if (first == std::string_view::npos) continue;
             const std::size_t colon = line.find(':', first);
-            if (colon == std::string_view::npos) error(first, "expected 'key: value', got '" + std::string(trim(line)) + "'");
+            if (colon == std::string_view::npos)
+                return error_here(first, "expected 'key: value', got '" + std::string(trim(line)) + "'");
             const std::string key(trim(line.substr(first, colon - first)));
             const std::size_t value_start = colon + 1;
             const std::string_view value = line.substr(value_start);
             const std::size_t value_col = value_start + 1;  // 1-based column of value[0]
+            result<void> done;
             if (key == "Engine") {
-                if (seen_engine) error(first, "a second 'Engine:' section");
+                if (seen_engine) return error_here(first, "a second 'Engine:' section");
                 seen_engine = true;
                 e.name = std::string(trim(value));
                 current = section::engine;
             } else if (key == "InputVariable") {
                 e.inputs.push_back({});
-                e.inputs.back().name = identifier(value, value_col, "an input variable name");
                 e.inputs.back().range_policy = out_of_range::extrapolate;  // fuzzylite's lock-range default: false
-                unique_variable(e, e.inputs.back().name, value_col);
+                done = variable_name(e, e.inputs.back().name, value, value_col, "an input variable name");
                 current = section::input;
             } else if (key == "OutputVariable") {
                 e.outputs.push_back({});
-                e.outputs.back().name = identifier(value, value_col, "an output variable name");
-                unique_variable(e, e.outputs.back().name, value_col);
+                done = variable_name(e, e.outputs.back().name, value, value_col, "an output variable name");
                 current = section::output;
             } else if (key == "RuleBlock") {
                 e.rule_blocks.push_back({});
@@ -98,33 +100,31 @@ public:
                 e.rule_blocks.back().has_conjunction = e.rule_blocks.back().has_disjunction = false;
                 current = section::rule_block;
             } else if (key == "description") {
-                if (current == section::none) error(first, "expected 'Engine:' before 'description:'");
+                if (current == section::none) return error_here(first, "expected 'Engine:' before 'description:'");
             } else {
                 switch (current) {
                     case section::none:
                     case section::engine:
-                        error(first, "unexpected key '" + key + "', expected InputVariable:, OutputVariable: or RuleBlock:");
-                    case section::input: input_key(e.inputs.back(), key, first, value, value_col); break;
-                    case section::output: output_key(e.outputs.back(), key, first, value, value_col); break;
-                    case section::rule_block: rule_block_key(e, key, first, value, value_col); break;
+                        return error_here(first, "unexpected key '" + key + "', expected InputVariable:, OutputVariable: or RuleBlock:");
+                    case section::input: done = input_key(e.inputs.back(), key, first, value, value_col); break;
+                    case section::output: done = output_key(e.outputs.back(), key, first, value, value_col); break;
+                    case section::rule_block: done = rule_block_key(e, key, first, value, value_col); break;
                 }
             }
+            if (!done) return done.error();
             if (end == text_.size()) break;
         }
         line_no_ = 0;
-        if (!seen_engine && e.inputs.empty() && e.outputs.empty()) error_at_end("no 'Engine:' found");
+        if (!seen_engine && e.inputs.empty() && e.outputs.empty()) return error_at_end("no 'Engine:' found");
         // Rules may name variables declared after them in fuzzylite files: resolve now.
-        for (const auto& p : pending_) resolve_rule(e, p);
-        if (e.inputs.empty()) error_at_end("the engine has no InputVariable");
-        if (e.outputs.empty()) error_at_end("the engine has no OutputVariable");
+        for (const auto& p : pending_)
+            if (auto resolved = resolve_rule(e, p); !resolved) return resolved.error();
+        if (e.inputs.empty()) return error_at_end("the engine has no InputVariable");
+        if (e.outputs.empty()) return error_at_end("the engine has no OutputVariable");
         std::size_t n = 0;
         for (const auto& b : e.rule_blocks) n += b.rules.size();
-        if (n == 0) error_at_end("the rule base is empty: expected at least one 'rule:' in a RuleBlock");
-        try {
-            e.validate();
-        } catch (const vigil::error& ex) {
-            error_at_end(ex.what());
-        }
+        if (n == 0) return error_at_end("the rule base is empty: expected at least one 'rule:' in a RuleBlock");
+        if (auto valid = e.try_validate(); !valid) return error_at_end(valid.message());
         return e;
     }
 
@@ -139,14 +139,16 @@ private:
     std::string source_;
     std::size_t line_no_ = 0;
     std::vector<pending_rule> pending_;
+    std::vector<std::size_t> disabled_blocks_;
 
-    [[noreturn]] void error(std::size_t zero_based_col, const std::string& what) const {
-        fail(source_ + ":" + std::to_string(line_no_) + ":" + std::to_string(zero_based_col + 1) + ": " + what);
+    vigil::error error_at(std::size_t line, std::size_t col, const std::string& what) const {
+        return vigil::error(source_ + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what);
     }
-    [[noreturn]] void error_col(std::size_t line, std::size_t col, const std::string& what) const {
-        fail(source_ + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what);
+    /// An error on the current line at a 0-based column.
+    vigil::error error_here(std::size_t zero_based_col, const std::string& what) const {
+        return error_at(line_no_, zero_based_col + 1, what);
     }
-    [[noreturn]] void error_at_end(const std::string& what) const { fail(source_ + ": " + what); }
+    vigil::error error_at_end(const std::string& what) const { return vigil::error(source_ + ": " + what); }
 
     static std::string_view trim_left(std::string_view s) {
         const auto b = s.find_first_not_of(" \t");
@@ -177,21 +179,24 @@ private:
         }
         return out;
     }
-    std::string identifier(std::string_view value, std::size_t col, const char* what) const {
+    /// Reads the name of the variable just added to `e` into `name`: one word, unique in `e`.
+    result<void> variable_name(const engine& e, std::string& name, std::string_view value, std::size_t col,
+                               const char* what) const {
         const auto t = split(value, col);
-        if (t.size() != 1) error(col - 1, std::string("expected ") + what + " (one word), got '" + std::string(trim(value)) + "'");
+        if (t.size() != 1)
+            return error_here(col - 1, std::string("expected ") + what + " (one word), got '" + std::string(trim(value)) + "'");
         for (char c : t[0].text)
             if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'))
-                error(t[0].column - 1, std::string("expected ") + what + " of letters, digits and '_', got '" + t[0].text + "'");
-        return t[0].text;
-    }
-    void unique_variable(const engine& e, const std::string& n, std::size_t col) const {
+                return error_here(t[0].column - 1,
+                                  std::string("expected ") + what + " of letters, digits and '_', got '" + t[0].text + "'");
         std::size_t count = 0;
-        for (const auto& v : e.inputs) count += v.name == n;
-        for (const auto& v : e.outputs) count += v.name == n;
-        if (count > 1) error(col - 1, "a second variable named '" + n + "'");
+        for (const auto& v : e.inputs) count += v.name == t[0].text;
+        for (const auto& v : e.outputs) count += v.name == t[0].text;
+        if (count > 0) return error_here(col - 1, "a second variable named '" + t[0].text + "'");
+        name = t[0].text;
+        return {};
     }
-    double number(const fll_token& t) const {
+    result<double> number(const fll_token& t) const {
         const std::string& s = t.text;
         if (s == "nan" || s == "NaN") return nan;
         if (s == "inf" || s == "+inf") return inf;
@@ -201,163 +206,230 @@ private:
         const char* e = s.data() + s.size();
         if (b != e && *b == '+') ++b;
         const auto r = std::from_chars(b, e, v);
-        if (r.ec != std::errc{} || r.ptr != e) error(t.column - 1, "expected a number, got '" + s + "'");
+        if (r.ec != std::errc{} || r.ptr != e) return error_here(t.column - 1, "expected a number, got '" + s + "'");
         return v;
     }
-    bool boolean(const fll_token& t) const {
-        if (t.text == "true") return true;
-        if (t.text == "false") return false;
-        error(t.column - 1, "expected true or false, got '" + t.text + "'");
-    }
-    std::vector<fll_token> values(std::string_view value, std::size_t col, std::size_t expected_min,
-                                  std::size_t expected_max, const std::string& what) const {
+    result<std::vector<fll_token>> values(std::string_view value, std::size_t col, std::size_t expected_min,
+                                          std::size_t expected_max, const std::string& what) const {
         auto t = split(value, col);
         if (t.size() < expected_min || t.size() > expected_max)
-            error(col - 1, "expected " + what + ", got '" + std::string(trim(value)) + "'");
+            return error_here(col - 1, "expected " + what + ", got '" + std::string(trim(value)) + "'");
         return t;
     }
-    void range(std::string_view value, std::size_t col, double& lo, double& hi) const {
+    /// The one word of a value such as "conjunction: Minimum".
+    result<fll_token> word(std::string_view value, std::size_t col, const std::string& what) const {
+        auto t = values(value, col, 1, 1, what);
+        if (!t) return t.error();
+        return std::move(t->front());
+    }
+    result<bool> boolean(const fll_token& t) const {
+        if (t.text == "true") return true;
+        if (t.text == "false") return false;
+        return error_here(t.column - 1, "expected true or false, got '" + t.text + "'");
+    }
+    /// A value "true" or "false".
+    result<bool> flag(std::string_view value, std::size_t col) const {
+        const auto t = word(value, col, "true or false");
+        if (!t) return t.error();
+        return boolean(*t);
+    }
+    result<void> range(std::string_view value, std::size_t col, double& lo, double& hi) const {
         const auto t = values(value, col, 2, 2, "two numbers 'minimum maximum'");
-        lo = number(t[0]);
-        hi = number(t[1]);
-        if (!is_finite(lo) || !is_finite(hi) || !(lo < hi))
-            error(t[0].column - 1, "expected a finite range with minimum < maximum");
+        if (!t) return t.error();
+        const auto a = number((*t)[0]);
+        if (!a) return a.error();
+        const auto b = number((*t)[1]);
+        if (!b) return b.error();
+        if (!is_finite(*a) || !is_finite(*b) || !(*a < *b))
+            return error_here((*t)[0].column - 1, "expected a finite range with minimum < maximum");
+        lo = *a;
+        hi = *b;
+        return {};
     }
-    void enabled(std::string_view value, std::size_t col) const {
-        const auto t = values(value, col, 1, 1, "true or false");
-        if (!boolean(t[0])) error(t[0].column - 1, "disabled variables are not supported (expected 'enabled: true')");
+    result<void> enabled(std::string_view value, std::size_t col) const {
+        const auto t = word(value, col, "true or false");
+        if (!t) return t.error();
+        const auto on = boolean(*t);
+        if (!on) return on.error();
+        if (!*on) return error_here(t->column - 1, "disabled variables are not supported (expected 'enabled: true')");
+        return {};
     }
-    named_term parse_term(std::string_view value, std::size_t col, const std::vector<named_term>& existing) const {
+    result<named_term> parse_term(std::string_view value, std::size_t col, const std::vector<named_term>& existing) const {
         const auto t = split(value, col);
-        if (t.size() < 2) error(col - 1, "expected 'term: name Class parameters...'");
+        if (t.size() < 2) return error_here(col - 1, "expected 'term: name Class parameters...'");
         named_term nt;
         nt.name = t[0].text;
         for (const auto& other : existing)
-            if (other.name == nt.name) error(t[0].column - 1, "a second term named '" + nt.name + "'");
+            if (other.name == nt.name) return error_here(t[0].column - 1, "a second term named '" + nt.name + "'");
         const std::string& cls = t[1].text;
         struct kind_info {
             const char* name;
+            shape kind;
             int count;
         };
-        static constexpr kind_info kinds[] = {{"Triangle", 3}, {"Trapezoid", 4}, {"Ramp", 2},          {"Rectangle", 2},
-                                              {"Gaussian", 2}, {"Sigmoid", 2},   {"Bell", 3},          {"PiShape", 4},
-                                              {"SShape", 2},   {"ZShape", 2},    {"SigmoidDifference", 4}, {"Singleton", 1}};
-        int count = -1;
+        static constexpr kind_info kinds[] = {
+            {"Triangle", shape::triangle, 3},   {"Trapezoid", shape::trapezoid, 4}, {"Ramp", shape::ramp, 2},
+            {"Rectangle", shape::rectangle, 2}, {"Gaussian", shape::gaussian, 2},   {"Sigmoid", shape::sigmoid, 2},
+            {"Bell", shape::bell, 3},           {"PiShape", shape::pi_shape, 4},    {"SShape", shape::s_shape, 2},
+            {"ZShape", shape::z_shape, 2},      {"SigmoidDifference", shape::sigmoid_difference, 4},
+            {"Singleton", shape::singleton, 1}};
+        const kind_info* kind = nullptr;
         for (const auto& k : kinds)
-            if (cls == k.name) count = k.count;
-        if (count < 0)
-            error(t[1].column - 1, "unsupported term class '" + cls +
-                                       "' (expected Triangle, Trapezoid, Ramp, Rectangle, Gaussian, Sigmoid, Bell, PiShape, "
-                                       "SShape, ZShape, SigmoidDifference or Singleton)");
-        const std::size_t n = t.size() - 2;
-        if (n != static_cast<std::size_t>(count) && n != static_cast<std::size_t>(count) + 1)
-            error(t[1].column - 1, "term '" + nt.name + "': " + cls + " takes " + std::to_string(count) +
-                                       " parameters (and an optional height), got " + std::to_string(n));
-        double p[5] = {0, 0, 0, 0, 1};
-        for (std::size_t i = 0; i < n; ++i) p[i] = number(t[2 + i]);
-        const double h = n > static_cast<std::size_t>(count) ? p[count] : 1.0;
-        try {
-            if (cls == "Triangle") nt.function = triangle(p[0], p[1], p[2], h);
-            else if (cls == "Trapezoid") nt.function = trapezoid(p[0], p[1], p[2], p[3], h);
-            else if (cls == "Ramp") nt.function = ramp(p[0], p[1], h);
-            else if (cls == "Rectangle") nt.function = rectangle(p[0], p[1], h);
-            else if (cls == "Gaussian") nt.function = gaussian(p[0], p[1], h);
-            else if (cls == "Sigmoid") nt.function = sigmoid(p[0], p[1], h);
-            else if (cls == "Bell") nt.function = bell(p[0], p[1], p[2], h);
-            else if (cls == "PiShape") nt.function = pi_shape(p[0], p[1], p[2], p[3], h);
-            else if (cls == "SShape") nt.function = s_shape(p[0], p[1], h);
-            else if (cls == "ZShape") nt.function = z_shape(p[0], p[1], h);
-            else if (cls == "SigmoidDifference") nt.function = sigmoid_difference(p[0], p[1], p[2], p[3], h);
-            else nt.function = singleton(p[0], h);
-        } catch (const vigil::error& ex) {
-            error(t[1].column - 1, "term '" + nt.name + "': " + ex.what());
+            if (cls == k.name) kind = &k;
+        if (!kind)
+            return error_here(t[1].column - 1, "unsupported term class '" + cls +
+                                                   "' (expected Triangle, Trapezoid, Ramp, Rectangle, Gaussian, Sigmoid, Bell, "
+                                                   "PiShape, SShape, ZShape, SigmoidDifference or Singleton)");
+        const std::size_t count = static_cast<std::size_t>(kind->count), n = t.size() - 2;
+        if (n != count && n != count + 1)
+            return error_here(t[1].column - 1, "term '" + nt.name + "': " + cls + " takes " + std::to_string(count) +
+                                                   " parameters (and an optional height), got " + std::to_string(n));
+        // The shape's parameters, 0 where it has fewer than four (as the factories store them).
+        nt.function = {kind->kind, {0, 0, 0, 0}, 1.0};
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto v = number(t[2 + i]);
+            if (!v) return v.error();
+            (i < count ? nt.function.p[i] : nt.function.height) = *v;
         }
+        // The factories' own check (membership.hpp), reported here with the term and its position.
+        if (const char* why = parameter_error(nt.function)) return error_here(t[1].column - 1, "term '" + nt.name + "': " + why);
         return nt;
     }
-    void input_key(input_spec& v, const std::string& key, std::size_t kcol, std::string_view value, std::size_t col) const {
-        if (key == "enabled") enabled(value, col);
-        else if (key == "range") range(value, col, v.minimum, v.maximum);
-        else if (key == "lock-range") {
-            const auto t = values(value, col, 1, 1, "true or false");
-            v.range_policy = boolean(t[0]) ? out_of_range::clamp : out_of_range::extrapolate;
-        } else if (key == "term") v.terms.push_back(parse_term(value, col, v.terms));
-        else error(kcol, "unknown key '" + key + "' in InputVariable '" + v.name +
-                              "' (expected description, enabled, range, lock-range or term)");
+    result<void> input_key(input_spec& v, const std::string& key, std::size_t kcol, std::string_view value,
+                           std::size_t col) const {
+        if (key == "enabled") return enabled(value, col);
+        if (key == "range") return range(value, col, v.minimum, v.maximum);
+        if (key == "lock-range") {
+            const auto lock = flag(value, col);
+            if (!lock) return lock.error();
+            v.range_policy = *lock ? out_of_range::clamp : out_of_range::extrapolate;
+            return {};
+        }
+        if (key == "term") return add_term(v.terms, value, col);
+        return error_here(kcol, "unknown key '" + key + "' in InputVariable '" + v.name +
+                                    "' (expected description, enabled, range, lock-range or term)");
     }
-    void output_key(output_spec& v, const std::string& key, std::size_t kcol, std::string_view value, std::size_t col) const {
-        if (key == "enabled") enabled(value, col);
-        else if (key == "range") range(value, col, v.minimum, v.maximum);
-        else if (key == "lock-range") v.settings.lock_range = boolean(values(value, col, 1, 1, "true or false")[0]);
-        else if (key == "lock-previous") v.settings.lock_previous = boolean(values(value, col, 1, 1, "true or false")[0]);
-        else if (key == "default") v.settings.default_value = number(values(value, col, 1, 1, "a number or nan")[0]);
-        else if (key == "aggregation" || key == "accumulation") {
-            const auto t = values(value, col, 1, 1, "an s-norm");
-            v.settings.aggregation = snorm(t[0]);
-        } else if (key == "defuzzifier") {
-            const auto t = values(value, col, 1, 2, "'Defuzzifier resolution'");
-            const std::string& n = t[0].text;
-            defuzzifier d;
-            if (n == "Centroid") d.kind = defuzzifier_kind::centroid;
-            else if (n == "Bisector") d.kind = defuzzifier_kind::bisector;
-            else if (n == "SmallestOfMaximum") d.kind = defuzzifier_kind::smallest_of_maximum;
-            else if (n == "LargestOfMaximum") d.kind = defuzzifier_kind::largest_of_maximum;
-            else if (n == "MeanOfMaximum") d.kind = defuzzifier_kind::mean_of_maximum;
-            else
-                error(t[0].column - 1, "unsupported defuzzifier '" + n +
-                                           "' (expected Centroid, Bisector, SmallestOfMaximum, LargestOfMaximum or MeanOfMaximum)");
-            if (t.size() == 2) {
-                const double r = number(t[1]);
-                if (!(r >= 1 && r <= 1e8) || r != std::floor(r))
-                    error(t[1].column - 1, "expected a whole resolution >= 1, got '" + t[1].text + "'");
-                d.resolution = static_cast<int>(r);
-            }
-            v.settings.defuzzification = d;
-        } else if (key == "term") v.terms.push_back(parse_term(value, col, v.terms));
-        else error(kcol, "unknown key '" + key + "' in OutputVariable '" + v.name +
-                              "' (expected description, enabled, range, lock-range, aggregation, defuzzifier, default, "
-                              "lock-previous or term)");
+    result<void> add_term(std::vector<named_term>& terms, std::string_view value, std::size_t col) const {
+        auto t = parse_term(value, col, terms);
+        if (!t) return t.error();
+        terms.push_back(std::move(*t));
+        return {};
     }
-    t_norm tnorm(const fll_token& t) const {
+    /// Reads a flag into `target`.
+    result<void> set_flag(bool& target, std::string_view value, std::size_t col) const {
+        const auto f = flag(value, col);
+        if (!f) return f.error();
+        target = *f;
+        return {};
+    }
+    result<void> output_key(output_spec& v, const std::string& key, std::size_t kcol, std::string_view value,
+                            std::size_t col) const {
+        if (key == "enabled") return enabled(value, col);
+        if (key == "range") return range(value, col, v.minimum, v.maximum);
+        if (key == "lock-range") return set_flag(v.settings.lock_range, value, col);
+        if (key == "lock-previous") return set_flag(v.settings.lock_previous, value, col);
+        if (key == "default") {
+            const auto t = word(value, col, "a number or nan");
+            if (!t) return t.error();
+            const auto d = number(*t);
+            if (!d) return d.error();
+            v.settings.default_value = *d;
+            return {};
+        }
+        if (key == "aggregation" || key == "accumulation") {
+            const auto t = word(value, col, "an s-norm");
+            if (!t) return t.error();
+            const auto a = snorm(*t);
+            if (!a) return a.error();
+            v.settings.aggregation = *a;
+            return {};
+        }
+        if (key == "defuzzifier") return defuzzifier_key(v.settings.defuzzification, value, col);
+        if (key == "term") return add_term(v.terms, value, col);
+        return error_here(kcol, "unknown key '" + key + "' in OutputVariable '" + v.name +
+                                    "' (expected description, enabled, range, lock-range, aggregation, defuzzifier, "
+                                    "default, lock-previous or term)");
+    }
+    result<void> defuzzifier_key(defuzzifier& out, std::string_view value, std::size_t col) const {
+        const auto t = values(value, col, 1, 2, "'Defuzzifier resolution'");
+        if (!t) return t.error();
+        const std::string& n = (*t)[0].text;
+        defuzzifier d;
+        if (n == "Centroid") d.kind = defuzzifier_kind::centroid;
+        else if (n == "Bisector") d.kind = defuzzifier_kind::bisector;
+        else if (n == "SmallestOfMaximum") d.kind = defuzzifier_kind::smallest_of_maximum;
+        else if (n == "LargestOfMaximum") d.kind = defuzzifier_kind::largest_of_maximum;
+        else if (n == "MeanOfMaximum") d.kind = defuzzifier_kind::mean_of_maximum;
+        else
+            return error_here((*t)[0].column - 1, "unsupported defuzzifier '" + n +
+                                                      "' (expected Centroid, Bisector, SmallestOfMaximum, "
+                                                      "LargestOfMaximum or MeanOfMaximum)");
+        if (t->size() == 2) {
+            const auto r = number((*t)[1]);
+            if (!r) return r.error();
+            if (!(*r >= 1 && *r <= 1e8) || *r != std::floor(*r))
+                return error_here((*t)[1].column - 1, "expected a whole resolution >= 1, got '" + (*t)[1].text + "'");
+            d.resolution = static_cast<int>(*r);
+        }
+        out = d;
+        return {};
+    }
+    result<t_norm> tnorm(const fll_token& t) const {
         if (t.text == "Minimum") return t_norm::minimum;
         if (t.text == "AlgebraicProduct") return t_norm::algebraic_product;
         if (t.text == "BoundedDifference") return t_norm::bounded_difference;
-        error(t.column - 1, "unsupported t-norm '" + t.text + "' (expected Minimum, AlgebraicProduct or BoundedDifference)");
+        return error_here(t.column - 1, "unsupported t-norm '" + t.text + "' (expected Minimum, AlgebraicProduct or BoundedDifference)");
     }
-    s_norm snorm(const fll_token& t) const {
+    result<s_norm> snorm(const fll_token& t) const {
         if (t.text == "Maximum") return s_norm::maximum;
         if (t.text == "AlgebraicSum") return s_norm::algebraic_sum;
         if (t.text == "BoundedSum") return s_norm::bounded_sum;
-        error(t.column - 1, "unsupported s-norm '" + t.text + "' (expected Maximum, AlgebraicSum or BoundedSum)");
+        return error_here(t.column - 1, "unsupported s-norm '" + t.text + "' (expected Maximum, AlgebraicSum or BoundedSum)");
     }
-    void rule_block_key(engine& e, const std::string& key, std::size_t kcol, std::string_view value, std::size_t col) {
+    result<void> rule_block_key(engine& e, const std::string& key, std::size_t kcol, std::string_view value, std::size_t col) {
         auto& b = e.rule_blocks.back();
         if (key == "enabled") {
-            if (!boolean(values(value, col, 1, 1, "true or false")[0])) disabled_blocks_.push_back(e.rule_blocks.size() - 1);
-        } else if (key == "conjunction" || key == "disjunction" || key == "implication") {
-            const auto t = values(value, col, 1, 1, key == "disjunction" ? "an s-norm or none" : "a t-norm or none");
-            if (t[0].text == "none") {
-                if (key == "implication") error(t[0].column - 1, "a Mamdani rule block needs an implication, got none");
-                return;
-            }
-            if (key == "conjunction") {
-                b.operators.conjunction = tnorm(t[0]);
-                b.has_conjunction = true;
-            } else if (key == "disjunction") {
-                b.operators.disjunction = snorm(t[0]);
-                b.has_disjunction = true;
-            } else {
-                b.operators.implication = tnorm(t[0]);
-            }
-        } else if (key == "activation") {
-            const auto t = values(value, col, 1, 1, "an activation method");
-            if (t[0].text != "General")
-                error(t[0].column - 1, "unsupported activation '" + t[0].text + "' (expected General)");
-        } else if (key == "rule") {
-            pending_.push_back({e.rule_blocks.size() - 1, line_no_, split(value, col, true)});
-        } else {
-            error(kcol, "unknown key '" + key + "' in RuleBlock (expected description, enabled, conjunction, "
-                        "disjunction, implication, activation or rule)");
+            const auto on = flag(value, col);
+            if (!on) return on.error();
+            if (!*on) disabled_blocks_.push_back(e.rule_blocks.size() - 1);
+            return {};
         }
+        if (key == "conjunction" || key == "disjunction" || key == "implication") {
+            const auto t = word(value, col, key == "disjunction" ? "an s-norm or none" : "a t-norm or none");
+            if (!t) return t.error();
+            if (t->text == "none") {
+                if (key == "implication") return error_here(t->column - 1, "a Mamdani rule block needs an implication, got none");
+                return {};
+            }
+            if (key == "disjunction") {
+                const auto d = snorm(*t);
+                if (!d) return d.error();
+                b.operators.disjunction = *d;
+                b.has_disjunction = true;
+                return {};
+            }
+            const auto c = tnorm(*t);
+            if (!c) return c.error();
+            if (key == "conjunction") {
+                b.operators.conjunction = *c;
+                b.has_conjunction = true;
+            } else {
+                b.operators.implication = *c;
+            }
+            return {};
+        }
+        if (key == "activation") {
+            const auto t = word(value, col, "an activation method");
+            if (!t) return t.error();
+            if (t->text != "General") return error_here(t->column - 1, "unsupported activation '" + t->text + "' (expected General)");
+            return {};
+        }
+        if (key == "rule") {
+            pending_.push_back({e.rule_blocks.size() - 1, line_no_, split(value, col, true)});
+            return {};
+        }
+        return error_here(kcol, "unknown key '" + key + "' in RuleBlock (expected description, enabled, conjunction, "
+                                "disjunction, implication, activation or rule)");
     }
 
     // Rule grammar (fuzzylite's): if <or> then <var> is <term> {and <var> is <term>} [with <w>]
@@ -371,10 +443,11 @@ private:
         rule_spec out;
 
         const fll_token* peek() const { return i < p.tokens.size() ? &p.tokens[i] : nullptr; }
-        [[noreturn]] void expected(const std::string& what) const {
-            if (const auto* t = peek()) reader.error_col(p.line, t->column, "expected " + what + ", got '" + t->text + "'");
+        vigil::error at(const fll_token& t, const std::string& what) const { return reader.error_at(p.line, t.column, what); }
+        vigil::error expected(const std::string& what) const {
+            if (const auto* t = peek()) return at(*t, "expected " + what + ", got '" + t->text + "'");
             const std::size_t col = p.tokens.empty() ? 1 : p.tokens.back().column + p.tokens.back().text.size();
-            reader.error_col(p.line, col, "expected " + what + ", got the end of the rule");
+            return reader.error_at(p.line, col, "expected " + what + ", got the end of the rule");
         }
         bool accept(const char* word) {
             if (const auto* t = peek(); t && t->text == word) {
@@ -383,163 +456,175 @@ private:
             }
             return false;
         }
-        void expect(const char* word) {
-            if (!accept(word)) expected(std::string("'") + word + "'");
+        result<void> expect(const char* word) {
+            if (!accept(word)) return expected(std::string("'") + word + "'");
+            return {};
         }
-        bool operator_word(const char* word, bool available, const char* what) {
+        /// Whether the next word is the operator `word` (taken if so); an error where the block
+        /// lacks the operator it needs.
+        result<bool> operator_word(const char* word, bool available, const char* what) {
             const auto* t = peek();
             if (!t || t->text != word) return false;
             if (!available)
-                reader.error_col(p.line, t->column, std::string("'") + word + "' needs " + what +
-                                                        " in the rule block, which is missing or none");
+                return at(*t, std::string("'") + word + "' needs " + what + " in the rule block, which is missing or none");
             ++i;
             return true;
         }
-        void parse_or() {
-            parse_and();
-            while (operator_word("or", e.rule_blocks[p.block].has_disjunction, "a disjunction")) {
-                parse_and();
+        result<void> parse_or() {
+            if (auto left = parse_and(); !left) return left;
+            for (;;) {
+                const auto more = operator_word("or", e.rule_blocks[p.block].has_disjunction, "a disjunction");
+                if (!more) return more.error();
+                if (!*more) return {};
+                if (auto right = parse_and(); !right) return right;
                 out.antecedent.push_back({rule_spec::op::disjunction, 0, 0});
             }
         }
-        void parse_and() {
-            parse_primary();
-            while (operator_word("and", e.rule_blocks[p.block].has_conjunction, "a conjunction")) {
-                parse_primary();
+        result<void> parse_and() {
+            if (auto left = parse_primary(); !left) return left;
+            for (;;) {
+                const auto more = operator_word("and", e.rule_blocks[p.block].has_conjunction, "a conjunction");
+                if (!more) return more.error();
+                if (!*more) return {};
+                if (auto right = parse_primary(); !right) return right;
                 out.antecedent.push_back({rule_spec::op::conjunction, 0, 0});
             }
         }
-        void parse_primary() {
+        result<void> parse_primary() {
             if (accept("(")) {
-                parse_or();
-                expect(")");
-                return;
+                if (auto inner = parse_or(); !inner) return inner;
+                return expect(")");
             }
             const auto* vt = peek();
-            if (!vt || vt->text == "then" || vt->text == ")") expected("an input variable name");
+            if (!vt || vt->text == "then" || vt->text == ")") return expected("an input variable name");
             std::size_t v = e.inputs.size();
             for (std::size_t k = 0; k < e.inputs.size(); ++k)
                 if (e.inputs[k].name == vt->text) v = k;
             if (v == e.inputs.size()) {
                 for (const auto& o : e.outputs)
                     if (o.name == vt->text)
-                        reader.error_col(p.line, vt->column, "'" + vt->text + "' is an output variable; antecedents name input variables");
-                reader.error_col(p.line, vt->column, "unknown variable '" + vt->text + "' (expected an input variable: " + names(e.inputs) + ")");
+                        return at(*vt, "'" + vt->text + "' is an output variable; antecedents name input variables");
+                return at(*vt, "unknown variable '" + vt->text + "' (expected an input variable: " + name_list(e.inputs) + ")");
             }
             ++i;
-            expect("is");
+            if (auto is = expect("is"); !is) return is;
             std::size_t negations = 0;
             while (accept("not")) ++negations;
             if (const auto* h = peek(); h && (h->text == "very" || h->text == "somewhat" || h->text == "extremely" ||
                                               h->text == "seldom" || h->text == "any"))
-                reader.error_col(p.line, h->column, "unsupported hedge '" + h->text + "' (only 'not' is supported)");
-            out.antecedent.push_back({rule_spec::op::proposition, v, term_index(e.inputs[v], "input")});
+                return at(*h, "unsupported hedge '" + h->text + "' (only 'not' is supported)");
+            const auto term = term_index(e.inputs[v], "input");
+            if (!term) return term.error();
+            out.antecedent.push_back({rule_spec::op::proposition, v, *term});
             for (std::size_t k = 0; k < negations; ++k) out.antecedent.push_back({rule_spec::op::negate, 0, 0});
+            return {};
         }
         template <class Variable>
-        std::size_t term_index(const Variable& var, const char* kind) {
+        result<std::size_t> term_index(const Variable& var, const char* kind) {
             const auto* tt = peek();
-            if (!tt) expected("a term of " + std::string(kind) + " variable '" + var.name + "'");
+            if (!tt) return expected("a term of " + std::string(kind) + " variable '" + var.name + "'");
             for (std::size_t k = 0; k < var.terms.size(); ++k)
                 if (var.terms[k].name == tt->text) {
                     ++i;
                     return k;
                 }
-            std::string list;
-            for (const auto& t : var.terms) list += (list.empty() ? "" : ", ") + t.name;
-            reader.error_col(p.line, tt->column, "unknown term '" + tt->text + "' of " + kind + " variable '" + var.name +
-                                                     "' (expected one of: " + list + ")");
+            return at(*tt, "unknown term '" + tt->text + "' of " + kind + " variable '" + var.name +
+                               "' (expected one of: " + name_list(var.terms) + ")");
         }
-        template <class Vs>
-        static std::string names(const Vs& vs) {
-            std::string list;
-            for (const auto& v : vs) list += (list.empty() ? "" : ", ") + v.name;
-            return list;
-        }
-        void parse_consequent() {
+        result<void> parse_consequent() {
             do {
                 const auto* vt = peek();
-                if (!vt) expected("an output variable name");
+                if (!vt) return expected("an output variable name");
                 std::size_t v = e.outputs.size();
                 for (std::size_t k = 0; k < e.outputs.size(); ++k)
                     if (e.outputs[k].name == vt->text) v = k;
                 if (v == e.outputs.size())
-                    reader.error_col(p.line, vt->column, "unknown output variable '" + vt->text + "' (expected one of: " + names(e.outputs) + ")");
+                    return at(*vt, "unknown output variable '" + vt->text + "' (expected one of: " + name_list(e.outputs) + ")");
                 ++i;
-                expect("is");
-                if (const auto* h = peek(); h && h->text == "not")
-                    reader.error_col(p.line, h->column, "hedges are not supported in consequents");
-                out.consequents.push_back({v, term_index(e.outputs[v], "output")});
+                if (auto is = expect("is"); !is) return is;
+                if (const auto* h = peek(); h && h->text == "not") return at(*h, "hedges are not supported in consequents");
+                const auto term = term_index(e.outputs[v], "output");
+                if (!term) return term.error();
+                out.consequents.push_back({v, *term});
             } while (accept("and"));
+            return {};
         }
-        rule_spec parse() {
-            expect("if");
-            parse_or();
-            expect("then");
-            parse_consequent();
+        result<rule_spec> parse() {
+            if (auto r = expect("if"); !r) return r.error();
+            if (auto r = parse_or(); !r) return r.error();
+            if (auto r = expect("then"); !r) return r.error();
+            if (auto r = parse_consequent(); !r) return r.error();
             if (accept("with")) {
                 const auto* wt = peek();
-                if (!wt) expected("a weight in [0, 1]");
-                const double w = reader.number(*wt);
-                if (!(w >= 0 && w <= 1)) reader.error_col(p.line, wt->column, "expected a weight in [0, 1], got '" + wt->text + "'");
-                out.weight = w;
+                if (!wt) return expected("a weight in [0, 1]");
+                const auto w = reader.number(*wt);
+                if (!w) return w.error();
+                if (!(*w >= 0 && *w <= 1)) return at(*wt, "expected a weight in [0, 1], got '" + wt->text + "'");
+                out.weight = *w;
                 ++i;
             }
-            if (peek()) expected("the end of the rule");
-            return out;
+            if (peek()) return expected("the end of the rule");
+            return std::move(out);
         }
     };
-    void resolve_rule(engine& e, const pending_rule& p) {
+    result<void> resolve_rule(engine& e, const pending_rule& p) {
         // number() reports column-1 relative to line_no_: set the line for its messages.
         line_no_ = p.line;
         rule_parser rp{*this, e, p, 0, {}};
         auto r = rp.parse();
+        if (!r) return r.error();
         bool disabled = false;
         for (auto b : disabled_blocks_) disabled |= b == p.block;
-        if (!disabled) e.rule_blocks[p.block].rules.push_back(std::move(r));
+        if (!disabled) e.rule_blocks[p.block].rules.push_back(std::move(*r));
+        return {};
     }
-    std::vector<std::size_t> disabled_blocks_;
 };
 
 }  // namespace detail
 
-/// Parses FLL text; `source` names it in error messages ("<file>:<line>:<column>: ...").
-inline engine parse_fll(std::string_view text, std::string source = "fll") {
+/// Parses FLL text; `source` names it in messages. Malformed text is bad data: the error,
+/// "<source>:<line>:<column>: <what was expected>" (or "<source>: <what>" for the whole file), is
+/// returned.
+inline result<engine> try_parse_fll(std::string_view text, std::string source = "fll") {
     return detail::fll_reader(text, std::move(source)).parse();
 }
-
-/// Reads an FLL file.
-inline engine load_fll(const std::string& path) {
-    return parse_fll(read_file(path, "load_fll"), path);
+/// try_parse_fll(text, source).value(): fails (throws vigil::error) with the same message.
+inline engine parse_fll(std::string_view text, std::string source = "fll") {
+    return try_parse_fll(text, std::move(source)).value();
 }
+
+/// Reads an FLL file: try_read_file's errors ("load_fll: cannot open 'risk.fll': no such file")
+/// or try_parse_fll's, with the path as the source.
+inline result<engine> try_load_fll(const std::string& path) {
+    const auto text = try_read_file(path, "load_fll");
+    if (!text) return text.error();
+    return try_parse_fll(*text, path);
+}
+/// try_load_fll(path).value().
+inline engine load_fll(const std::string& path) { return try_load_fll(path).value(); }
 
 namespace detail {
-inline std::string fll_number(double v) {
-    if (v != v) return "nan";
-    if (v == inf) return "inf";
-    if (v == -inf) return "-inf";
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
 inline std::string fll_term(const named_term& t, bool singleton_as_triangle) {
     const auto& f = t.function;
     if (f.kind == shape::singleton && singleton_as_triangle) {
-        const std::string v = fll_number(f.p[0]);
+        const std::string v = number_text(f.p[0]);
         return "  term: " + t.name + " Triangle " + v + " " + v + " " + v +
-               (f.height != 1.0 ? " " + fll_number(f.height) : std::string()) + "\n";
+               (f.height != 1.0 ? " " + number_text(f.height) : std::string()) + "\n";
     }
     std::string s = "  term: " + t.name + " " + std::string(fll_name(f.kind));
-    if (f.kind == shape::left_trapezoid) s += " " + fll_number(f.p[1]) + " " + fll_number(f.p[0]);  // Ramp foot plateau
+    if (f.kind == shape::left_trapezoid) s += " " + number_text(f.p[1]) + " " + number_text(f.p[0]);  // Ramp foot plateau
     else
-        for (int i = 0; i < f.parameter_count(); ++i) s += " " + fll_number(f.p[i]);
-    if (f.height != 1.0) s += " " + fll_number(f.height);
+        for (int i = 0; i < f.parameter_count(); ++i) s += " " + number_text(f.p[i]);
+    if (f.height != 1.0) s += " " + number_text(f.height);
     return s + "\n";
 }
 }  // namespace detail
 
-/// The text of one rule in FLL syntax (full parentheses around every and/or).
-inline std::string rule_text(const engine& e, const rule_spec& r) {
+/// The text of rule `r` of engine `e` in FLL syntax (full parentheses around every and/or). The
+/// engine is data, so what FLL cannot express is returned as an error: a rule that is not
+/// well-formed over e's variables (detail::rule_error), or a negated compound expression.
+inline result<std::string> try_rule_text(const engine& e, const rule_spec& r) {
+    if (const char* why = detail::rule_error(e.inputs, e.outputs, r)) return error(why);
     std::vector<std::string> stack;
     for (const auto& n : r.antecedent) {
         switch (n.kind) {
@@ -550,7 +635,7 @@ inline std::string rule_text(const engine& e, const rule_spec& r) {
                 auto& top = stack.back();
                 const auto is = top.find(" is ");
                 if (top.front() == '(' || is == std::string::npos)
-                    fail("rule_text: FLL can negate only a proposition ('x is not t'), not a compound expression");
+                    return error("rule_text: FLL can negate only a proposition ('x is not t'), not a compound expression");
                 top.insert(is + 4, "not ");
                 break;
             }
@@ -563,37 +648,40 @@ inline std::string rule_text(const engine& e, const rule_spec& r) {
             }
         }
     }
-    std::string text = "if " + (stack.empty() ? std::string() : stack.back()) + " then ";
+    std::string text = "if " + stack.back() + " then ";
     for (std::size_t k = 0; k < r.consequents.size(); ++k) {
         const auto& c = r.consequents[k];
         text += (k ? " and " : "") + e.outputs[c.output].name + " is " + e.outputs[c.output].terms[c.term].name;
     }
-    if (r.weight != 1.0) text += " with " + detail::fll_number(r.weight);
+    if (r.weight != 1.0) text += " with " + detail::number_text(r.weight);
     return text;
 }
+/// try_rule_text(e, r).value().
+inline std::string rule_text(const engine& e, const rule_spec& r) { return try_rule_text(e, r).value(); }
 
 /// Writes the engine in FLL (numbers in shortest round-trip form), loadable by parse_fll and by
 /// fuzzylite 6. fuzzylite has no Singleton: with singleton_as_triangle, singletons are written as
-/// fuzzylite's nearest term "Triangle v v v" (1 within 1e-6 of v instead of exactly at v).
-inline std::string to_fll(const engine& e, bool singleton_as_triangle = false) {
+/// fuzzylite's nearest term "Triangle v v v" (1 within 1e-6 of v instead of exactly at v). What FLL
+/// cannot express is returned as an error: an input with out_of_range::error, try_rule_text's.
+inline result<std::string> try_to_fll(const engine& e, bool singleton_as_triangle = false) {
     std::string s = "Engine: " + (e.name.empty() ? std::string("engine") : e.name) + "\n";
     for (const auto& v : e.inputs) {
-        s += "InputVariable: " + v.name + "\n  enabled: true\n  range: " + detail::fll_number(v.minimum) + " " +
-             detail::fll_number(v.maximum) + "\n";
+        s += "InputVariable: " + v.name + "\n  enabled: true\n  range: " + detail::number_text(v.minimum) + " " +
+             detail::number_text(v.maximum) + "\n";
         if (v.range_policy == out_of_range::error)
-            fail("to_fll: input '" + v.name + "' uses out_of_range::error, which FLL cannot express");
+            return error("to_fll: input '" + v.name + "' uses out_of_range::error, which FLL cannot express");
         s += std::string("  lock-range: ") + (v.range_policy == out_of_range::clamp ? "true" : "false") + "\n";
         for (const auto& t : v.terms) s += detail::fll_term(t, singleton_as_triangle);
     }
     for (const auto& v : e.outputs) {
         const auto& st = v.settings;
-        s += "OutputVariable: " + v.name + "\n  enabled: true\n  range: " + detail::fll_number(v.minimum) + " " +
-             detail::fll_number(v.maximum) + "\n";
+        s += "OutputVariable: " + v.name + "\n  enabled: true\n  range: " + detail::number_text(v.minimum) + " " +
+             detail::number_text(v.maximum) + "\n";
         s += std::string("  lock-range: ") + (st.lock_range ? "true" : "false") + "\n";
         s += "  aggregation: " + std::string(fll_name(st.aggregation)) + "\n";
         s += "  defuzzifier: " + std::string(fll_name(st.defuzzification.kind)) + " " +
              std::to_string(st.defuzzification.resolution) + "\n";
-        s += "  default: " + detail::fll_number(st.default_value) + "\n";
+        s += "  default: " + detail::number_text(st.default_value) + "\n";
         s += std::string("  lock-previous: ") + (st.lock_previous ? "true" : "false") + "\n";
         for (const auto& t : v.terms) s += detail::fll_term(t, singleton_as_triangle);
     }
@@ -602,9 +690,17 @@ inline std::string to_fll(const engine& e, bool singleton_as_triangle = false) {
         s += "  conjunction: " + (b.has_conjunction ? std::string(fll_name(b.operators.conjunction)) : "none") + "\n";
         s += "  disjunction: " + (b.has_disjunction ? std::string(fll_name(b.operators.disjunction)) : "none") + "\n";
         s += "  implication: " + std::string(fll_name(b.operators.implication)) + "\n  activation: General\n";
-        for (const auto& r : b.rules) s += "  rule: " + rule_text(e, r) + "\n";
+        for (const auto& r : b.rules) {
+            const auto text = try_rule_text(e, r);
+            if (!text) return text.error();
+            s += "  rule: " + *text + "\n";
+        }
     }
     return s;
+}
+/// try_to_fll(e, singleton_as_triangle).value().
+inline std::string to_fll(const engine& e, bool singleton_as_triangle = false) {
+    return try_to_fll(e, singleton_as_triangle).value();
 }
 
 }  // namespace vigil::inline VIGIL_ABI::fuzzy

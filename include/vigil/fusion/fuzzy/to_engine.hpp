@@ -53,6 +53,8 @@ std::vector<named_term> terms_of(const V& v) {
 }
 }  // namespace detail
 
+/// The run-time engine of `s`. Cannot fail: everything engine::try_validate checks, the static
+/// engine's type and constructor have checked (the final validate() states that invariant).
 template <class In, class Out, class R>
 engine to_engine(const static_engine<In, Out, R>& s, std::string name = "engine") {
     using E = static_engine<In, Out, R>;

@@ -1,0 +1,39 @@
+// Test helpers for the two forms of a fallible function (core/error.hpp): try_f(...) returns a
+// vigil::result, f(...) is try_f(...).value(). Tests check that both report the same message and,
+// on valid input, give the same value.
+#pragma once
+
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vigil/core/error.hpp>
+
+namespace vigil_test {
+
+/// The message of the vigil::error that f() throws, or "no error".
+template <class F>
+std::string thrown_by(F&& f) {
+    try {
+        (void)f();
+    } catch (const vigil::error& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+/// The message of a result: its error's, or "no error" when it holds a value.
+template <class Result>
+std::string message_of(const Result& r) {
+    return r.has_value() ? "no error" : r.message();
+}
+
+/// Checks a failure both ways: the try_ form returns the error `expected` and the throwing form
+/// throws exactly that message.
+template <class Try, class Throw>
+void check_same_error(Try&& try_form, Throw&& throwing_form, const std::string& expected) {
+    const auto r = try_form();
+    CHECK(message_of(r) == expected);
+    CHECK(thrown_by(throwing_form) == expected);
+}
+
+}  // namespace vigil_test
