@@ -7,7 +7,7 @@ target_link_libraries(vigil_catch_main PUBLIC Catch2::Catch2 vigil_program)
 # Every folder tests/<layer>/ mirrors include/vigil/<layer>/: its *.cpp files form one test
 # program vigil_test_<layer>. New test files are picked up without editing this file.
 file(GLOB VIGIL_TEST_LAYERS LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
-set(VIGIL_NOT_LAYERS static header consumer support compile_fail fuzz)
+set(VIGIL_NOT_LAYERS static header consumer support compile_fail fuzz noexcept)
 foreach(layer IN LISTS VIGIL_TEST_LAYERS)
   if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${layer}" OR layer IN_LIST VIGIL_NOT_LAYERS)
     continue()
@@ -58,6 +58,20 @@ foreach(header IN LISTS VIGIL_HEADERS)
 endforeach()
 add_library(vigil_header_tests OBJECT ${VIGIL_HEADER_TUS})
 target_link_libraries(vigil_header_tests PRIVATE vigil_program)
+
+# tests/noexcept: programs built with -fno-exceptions -fno-rtti, as embedded code bases build, one
+# per file: tests/noexcept/<name>.cpp is vigil_test_noexcept_<name>, CTest noexcept_<name>. They
+# exercise the try_ forms of a layer (and the failure handler) in that mode. Catch2 v2 needs
+# exceptions, so they check with tests/noexcept/check.hpp and return non-zero when a check fails.
+# A new file is picked up without editing this one.
+file(GLOB VIGIL_NOEXCEPT_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/noexcept/*.cpp")
+foreach(source IN LISTS VIGIL_NOEXCEPT_TESTS)
+  get_filename_component(name "${source}" NAME_WE)
+  add_executable(vigil_test_noexcept_${name} "${source}")
+  target_link_libraries(vigil_test_noexcept_${name} PRIVATE vigil_program)
+  target_compile_options(vigil_test_noexcept_${name} PRIVATE -fno-exceptions -fno-rtti)
+  add_test(NAME noexcept_${name} COMMAND vigil_test_noexcept_${name})
+endforeach()
 
 # Compile-fail tests: each file in tests/compile_fail/ must NOT compile (a misuse the type system
 # rejects). CTest builds it and expects the build to fail.

@@ -3,7 +3,6 @@
 // read back to the same engine.
 #include <catch2/catch.hpp>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -12,6 +11,7 @@
 #include <vigil/fusion/fuzzy/to_engine.hpp>
 
 #include "error_forms.hpp"
+#include "fll_samples.hpp"
 #include "fuzzylite_peer.hpp"
 
 namespace fz = vigil::fuzzy;
@@ -19,26 +19,7 @@ using vigil_test::check_same_error;
 
 namespace {
 
-const std::string head = R"(Engine: test
-InputVariable: speed
-  enabled: true
-  range: 0 100
-  lock-range: true
-  term: slow Triangle 0 0 50
-  term: fast Ramp 30 100
-OutputVariable: brake
-  range: 0 1
-  aggregation: Maximum
-  defuzzifier: Centroid 100
-  default: nan
-  term: soft Triangle 0 0.25 0.5
-  term: hard Triangle 0.5 0.75 1
-RuleBlock: rules
-  conjunction: Minimum
-  disjunction: Maximum
-  implication: Minimum
-  activation: General
-)";  // 19 lines; rules start on line 20
+const std::string& head = vigil_test::fll_head;  // 19 lines; rules start on line 20
 
 /// parse_fll's error message for `text`, after checking that try_parse_fll returns the same one.
 std::string error_of(const std::string& text) {
@@ -62,58 +43,10 @@ TEST_CASE("fuzzy fll: a valid file reads and evaluates") {
 }
 
 TEST_CASE("fuzzy fll: errors name line, column and what was expected") {
-    using Catch::Matchers::Contains;
-    // A missing term (unknown term name in a rule).
-    CHECK_THAT(error_of(head + "  rule: if speed is medium then brake is soft\n"),
-               Contains("t.fll:20:21: unknown term 'medium' of input variable 'speed' (expected one of: slow, fast)"));
-    // An unknown variable.
-    CHECK_THAT(error_of(head + "  rule: if rpm is slow then brake is soft\n"),
-               Contains("t.fll:20:12: unknown variable 'rpm' (expected an input variable: speed)"));
-    CHECK_THAT(error_of(head + "  rule: if speed is slow then brakes is soft\n"),
-               Contains("t.fll:20:31: unknown output variable 'brakes'"));
-    CHECK_THAT(error_of(head + "  rule: if brake is soft then brake is soft\n"),
-               Contains("t.fll:20:12: 'brake' is an output variable"));
-    // Bad numbers.
-    std::string bad = head;
-    bad.replace(bad.find("Ramp 30 100"), 11, "Ramp 30 1O0");
-    CHECK_THAT(error_of(bad), Contains("t.fll:7:22: expected a number, got '1O0'"));
-    bad = head;
-    bad.replace(bad.find("range: 0 100"), 12, "range: 0 1e");
-    CHECK_THAT(error_of(bad), Contains("t.fll:4:12: expected a number, got '1e'"));
-    bad = head;
-    bad.replace(bad.find("range: 0 100"), 12, "range: 100 0");
-    CHECK_THAT(error_of(bad), Contains("t.fll:4:10: expected a finite range with minimum < maximum"));
-    CHECK_THAT(error_of(head + "  rule: if speed is slow then brake is soft with 1.5\n"),
-               Contains("t.fll:20:50: expected a weight in [0, 1], got '1.5'"));
-    // An empty rule base.
-    CHECK_THAT(error_of(head), Contains("t.fll: the rule base is empty"));
-    // Wrong structure.
-    CHECK_THAT(error_of(head + "  rule: if speed is slow brake is soft\n"), Contains("t.fll:20:26: expected 'then', got 'brake'"));
-    CHECK_THAT(error_of(head + "  rule: if speed is slow then\n"), Contains("t.fll:20:30: expected an output variable name, got the end of the rule"));
-    CHECK_THAT(error_of(head + "  rule: if (speed is slow then brake is soft\n"), Contains("t.fll:20:27: expected ')', got 'then'"));
-    CHECK_THAT(error_of(head + "  rule: if speed is very slow then brake is soft\n"), Contains("t.fll:20:21: unsupported hedge 'very'"));
-    CHECK_THAT(error_of(head + "  rule: if speed is slow then brake is soft soft\n"), Contains("t.fll:20:45: expected the end of the rule, got 'soft'"));
-    bad = head;
-    bad.replace(bad.find("Triangle 0 0 50"), 15, "Triangel 0 0 50");
-    CHECK_THAT(error_of(bad), Contains("t.fll:6:14: unsupported term class 'Triangel'"));
-    bad = head;
-    bad.replace(bad.find("Triangle 0 0 50"), 15, "Triangle 0 50");
-    CHECK_THAT(error_of(bad), Contains("t.fll:6:14: term 'slow': Triangle takes 3 parameters (and an optional height), got 2"));
-    bad = head;
-    bad.replace(bad.find("Triangle 0 0 50"), 15, "Triangle 0 60 50");
-    CHECK_THAT(error_of(bad), Contains("t.fll:6:14: term 'slow': fuzzy triangle: expected vertices a <= b <= c"));
-    bad = head;
-    bad.replace(bad.find("  conjunction: Minimum"), 22, "  conjunction: none");
-    CHECK_THAT(error_of(bad + "  rule: if speed is slow and speed is fast then brake is soft\n"),
-               Contains("t.fll:20:26: 'and' needs a conjunction"));
-    bad = head;
-    bad.replace(bad.find("  implication: Minimum"), 22, "  implication: Maximum");
-    CHECK_THAT(error_of(bad + "  rule: if speed is slow then brake is soft\n"), Contains("t.fll:18:16: unsupported t-norm 'Maximum'"));
-    CHECK_THAT(error_of("Engine: x\nInputVariable: a\n  colour: red\n"), Contains("t.fll:3:3: unknown key 'colour' in InputVariable 'a'"));
-    CHECK_THAT(error_of("Engine: x\nInputVariable a\n"), Contains("t.fll:2:1: expected 'key: value'"));
-    CHECK_THAT(error_of("Engine: x\nInputVariable: a\n  term: t Triangle 0 1 2\n  term: t Triangle 0 1 2\n"),
-               Contains("t.fll:4:9: a second term named 't'"));
-    CHECK_THAT(error_of(""), Contains("t.fll: no 'Engine:' found"));
+    for (const auto& c : vigil_test::fll_error_cases()) {
+        INFO(c.text);
+        CHECK(error_of(c.text) == c.message);  // error_of checks that try_parse_fll returns it too
+    }
 }
 
 TEST_CASE("fuzzy fll: try_parse_fll gives the engine parse_fll gives") {

@@ -604,19 +604,31 @@ inline result<engine> try_load_fll(const std::string& path) {
 inline engine load_fll(const std::string& path) { return try_load_fll(path).value(); }
 
 namespace detail {
+// Written as appends: g++ 12 warns falsely (-Wrestrict) on " " + std::string temporaries at -O2.
 inline std::string fll_term(const named_term& t, bool singleton_as_triangle) {
     const auto& f = t.function;
+    std::string s = "  term: ";
+    s += t.name;
+    const auto parameter = [&s](double v) {
+        s += ' ';
+        s += number_text(v);
+    };
     if (f.kind == shape::singleton && singleton_as_triangle) {
-        const std::string v = number_text(f.p[0]);
-        return "  term: " + t.name + " Triangle " + v + " " + v + " " + v +
-               (f.height != 1.0 ? " " + number_text(f.height) : std::string()) + "\n";
+        s += " Triangle";
+        for (int i = 0; i < 3; ++i) parameter(f.p[0]);
+    } else {
+        s += ' ';
+        s += fll_name(f.kind);
+        if (f.kind == shape::left_trapezoid) {  // Ramp foot plateau
+            parameter(f.p[1]);
+            parameter(f.p[0]);
+        } else {
+            for (int i = 0; i < f.parameter_count(); ++i) parameter(f.p[i]);
+        }
     }
-    std::string s = "  term: " + t.name + " " + std::string(fll_name(f.kind));
-    if (f.kind == shape::left_trapezoid) s += " " + number_text(f.p[1]) + " " + number_text(f.p[0]);  // Ramp foot plateau
-    else
-        for (int i = 0; i < f.parameter_count(); ++i) s += " " + number_text(f.p[i]);
-    if (f.height != 1.0) s += " " + number_text(f.height);
-    return s + "\n";
+    if (f.height != 1.0) parameter(f.height);
+    s += '\n';
+    return s;
 }
 }  // namespace detail
 
