@@ -8,20 +8,10 @@
 #include <vector>
 #include <vigil/fusion/fuzzy/fll.hpp>
 
+#include "../support/error_messages.hpp"
 #include "fuzz_target.hpp"
 
 namespace {
-
-/// The message of the vigil::error that f() throws, or "" when it returns.
-template <class F>
-std::string thrown_by(F&& f) {
-    try {
-        (void)f();
-    } catch (const vigil::error& e) {
-        return e.what();
-    }
-    return "";
-}
 
 void require(bool agree) {
     if (!agree) std::abort();
@@ -31,8 +21,8 @@ void require(bool agree) {
 void evaluate_both_ways(const vigil::fuzzy::engine& e, const std::vector<double>& crisp) {
     const auto tried = e.try_evaluate(crisp);
     std::vector<double> values;
-    const std::string thrown = thrown_by([&] { return values = e.evaluate(crisp); });
-    require(thrown == (tried ? "" : tried.message()));
+    const std::string thrown = vigil_test::thrown_by([&] { return values = e.evaluate(crisp); });
+    require(thrown == vigil_test::message_of(tried));
     if (!tried) return;
     require(values.size() == tried->size());
     for (std::size_t i = 0; i < values.size(); ++i)
@@ -44,8 +34,8 @@ void evaluate_both_ways(const vigil::fuzzy::engine& e, const std::vector<double>
 VIGIL_FUZZ_TARGET({
     const auto tried = vigil::fuzzy::try_parse_fll(input, "fuzz input");
     vigil::fuzzy::engine e;
-    const std::string thrown = thrown_by([&] { return e = vigil::fuzzy::parse_fll(input, "fuzz input"); });
-    require(thrown == (tried ? "" : tried.message()));
+    const std::string thrown = vigil_test::thrown_by([&] { return e = vigil::fuzzy::parse_fll(input, "fuzz input"); });
+    require(thrown == vigil_test::message_of(tried));
     if (!tried) return 0;
     require(vigil::fuzzy::to_fll(*tried) == vigil::fuzzy::to_fll(e));
     require(e.try_validate().has_value());  // parse_fll validates what it returns

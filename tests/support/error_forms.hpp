@@ -6,26 +6,10 @@
 #include <catch2/catch.hpp>
 
 #include <string>
-#include <vigil/core/error.hpp>
+
+#include "error_messages.hpp"
 
 namespace vigil_test {
-
-/// The message of the vigil::error that f() throws, or "no error".
-template <class F>
-std::string thrown_by(F&& f) {
-    try {
-        (void)f();
-    } catch (const vigil::error& e) {
-        return e.what();
-    }
-    return "no error";
-}
-
-/// The message of a result: its error's, or "no error" when it holds a value.
-template <class Result>
-std::string message_of(const Result& r) {
-    return r.has_value() ? "no error" : r.message();
-}
 
 /// Checks a failure both ways: the try_ form returns the error `expected` and the throwing form
 /// throws exactly that message.

@@ -470,25 +470,26 @@ private:
             ++i;
             return true;
         }
-        result<void> parse_or() {
-            if (auto left = parse_and(); !left) return left;
+        /// <operand> {word <operand>}, pushing `node` after each further operand: the or-chain of
+        /// and-chains, the and-chain of primaries.
+        result<void> parse_chain(result<void> (rule_parser::*operand)(), const char* word, bool available,
+                                 const char* what, rule_spec::op node) {
+            if (auto left = (this->*operand)(); !left) return left;
             for (;;) {
-                const auto more = operator_word("or", e.rule_blocks[p.block].has_disjunction, "a disjunction");
+                const auto more = operator_word(word, available, what);
                 if (!more) return more.error();
                 if (!*more) return {};
-                if (auto right = parse_and(); !right) return right;
-                out.antecedent.push_back({rule_spec::op::disjunction, 0, 0});
+                if (auto right = (this->*operand)(); !right) return right;
+                out.antecedent.push_back({node, 0, 0});
             }
         }
+        result<void> parse_or() {
+            return parse_chain(&rule_parser::parse_and, "or", e.rule_blocks[p.block].has_disjunction, "a disjunction",
+                               rule_spec::op::disjunction);
+        }
         result<void> parse_and() {
-            if (auto left = parse_primary(); !left) return left;
-            for (;;) {
-                const auto more = operator_word("and", e.rule_blocks[p.block].has_conjunction, "a conjunction");
-                if (!more) return more.error();
-                if (!*more) return {};
-                if (auto right = parse_primary(); !right) return right;
-                out.antecedent.push_back({rule_spec::op::conjunction, 0, 0});
-            }
+            return parse_chain(&rule_parser::parse_primary, "and", e.rule_blocks[p.block].has_conjunction,
+                               "a conjunction", rule_spec::op::conjunction);
         }
         result<void> parse_primary() {
             if (accept("(")) {
