@@ -1,46 +1,31 @@
 // The FLL reader and writer: malformed files get errors naming line, column and what was
-// expected; written files read back to the same engine.
+// expected, the same from the try_ forms (returned) and the plain ones (thrown); written files
+// read back to the same engine.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vigil/fusion/fuzzy/collision_risk.hpp>
 #include <vigil/fusion/fuzzy/fll.hpp>
 #include <vigil/fusion/fuzzy/to_engine.hpp>
 
+#include "error_forms.hpp"
+#include "fll_samples.hpp"
 #include "fuzzylite_peer.hpp"
 
 namespace fz = vigil::fuzzy;
+using vigil_test::check_same_error;
 
 namespace {
 
-const std::string head = R"(Engine: test
-InputVariable: speed
-  enabled: true
-  range: 0 100
-  lock-range: true
-  term: slow Triangle 0 0 50
-  term: fast Ramp 30 100
-OutputVariable: brake
-  range: 0 1
-  aggregation: Maximum
-  defuzzifier: Centroid 100
-  default: nan
-  term: soft Triangle 0 0.25 0.5
-  term: hard Triangle 0.5 0.75 1
-RuleBlock: rules
-  conjunction: Minimum
-  disjunction: Maximum
-  implication: Minimum
-  activation: General
-)";  // 19 lines; rules start on line 20
+const std::string& head = vigil_test::fll_head;  // 19 lines; rules start on line 20
 
+/// parse_fll's error message for `text`, after checking that try_parse_fll returns the same one.
 std::string error_of(const std::string& text) {
-    try {
-        fz::parse_fll(text, "t.fll");
-    } catch (const vigil::error& e) {
-        return e.what();
-    }
-    return "no error";
+    const std::string thrown = vigil_test::thrown_by([&] { return fz::parse_fll(text, "t.fll"); });
+    CHECK(vigil_test::message_of(fz::try_parse_fll(text, "t.fll")) == thrown);
+    return thrown;
 }
 
 }  // namespace
@@ -58,62 +43,63 @@ TEST_CASE("fuzzy fll: a valid file reads and evaluates") {
 }
 
 TEST_CASE("fuzzy fll: errors name line, column and what was expected") {
-    using Catch::Matchers::Contains;
-    // A missing term (unknown term name in a rule).
-    CHECK_THAT(error_of(head + "  rule: if speed is medium then brake is soft\n"),
-               Contains("t.fll:20:21: unknown term 'medium' of input variable 'speed' (expected one of: slow, fast)"));
-    // An unknown variable.
-    CHECK_THAT(error_of(head + "  rule: if rpm is slow then brake is soft\n"),
-               Contains("t.fll:20:12: unknown variable 'rpm' (expected an input variable: speed)"));
-    CHECK_THAT(error_of(head + "  rule: if speed is slow then brakes is soft\n"),
-               Contains("t.fll:20:31: unknown output variable 'brakes'"));
-    CHECK_THAT(error_of(head + "  rule: if brake is soft then brake is soft\n"),
-               Contains("t.fll:20:12: 'brake' is an output variable"));
-    // Bad numbers.
-    std::string bad = head;
-    bad.replace(bad.find("Ramp 30 100"), 11, "Ramp 30 1O0");
-    CHECK_THAT(error_of(bad), Contains("t.fll:7:22: expected a number, got '1O0'"));
-    bad = head;
-    bad.replace(bad.find("range: 0 100"), 12, "range: 0 1e");
-    CHECK_THAT(error_of(bad), Contains("t.fll:4:12: expected a number, got '1e'"));
-    bad = head;
-    bad.replace(bad.find("range: 0 100"), 12, "range: 100 0");
-    CHECK_THAT(error_of(bad), Contains("t.fll:4:10: expected a finite range with minimum < maximum"));
-    CHECK_THAT(error_of(head + "  rule: if speed is slow then brake is soft with 1.5\n"),
-               Contains("t.fll:20:50: expected a weight in [0, 1], got '1.5'"));
-    // An empty rule base.
-    CHECK_THAT(error_of(head), Contains("t.fll: the rule base is empty"));
-    // Wrong structure.
-    CHECK_THAT(error_of(head + "  rule: if speed is slow brake is soft\n"), Contains("t.fll:20:26: expected 'then', got 'brake'"));
-    CHECK_THAT(error_of(head + "  rule: if speed is slow then\n"), Contains("t.fll:20:30: expected an output variable name, got the end of the rule"));
-    CHECK_THAT(error_of(head + "  rule: if (speed is slow then brake is soft\n"), Contains("t.fll:20:27: expected ')', got 'then'"));
-    CHECK_THAT(error_of(head + "  rule: if speed is very slow then brake is soft\n"), Contains("t.fll:20:21: unsupported hedge 'very'"));
-    CHECK_THAT(error_of(head + "  rule: if speed is slow then brake is soft soft\n"), Contains("t.fll:20:45: expected the end of the rule, got 'soft'"));
-    bad = head;
-    bad.replace(bad.find("Triangle 0 0 50"), 15, "Triangel 0 0 50");
-    CHECK_THAT(error_of(bad), Contains("t.fll:6:14: unsupported term class 'Triangel'"));
-    bad = head;
-    bad.replace(bad.find("Triangle 0 0 50"), 15, "Triangle 0 50");
-    CHECK_THAT(error_of(bad), Contains("t.fll:6:14: term 'slow': Triangle takes 3 parameters (and an optional height), got 2"));
-    bad = head;
-    bad.replace(bad.find("Triangle 0 0 50"), 15, "Triangle 0 60 50");
-    CHECK_THAT(error_of(bad), Contains("t.fll:6:14: term 'slow': fuzzy triangle: expected vertices a <= b <= c"));
-    bad = head;
-    bad.replace(bad.find("  conjunction: Minimum"), 22, "  conjunction: none");
-    CHECK_THAT(error_of(bad + "  rule: if speed is slow and speed is fast then brake is soft\n"),
-               Contains("t.fll:20:26: 'and' needs a conjunction"));
-    bad = head;
-    bad.replace(bad.find("  implication: Minimum"), 22, "  implication: Maximum");
-    CHECK_THAT(error_of(bad + "  rule: if speed is slow then brake is soft\n"), Contains("t.fll:18:16: unsupported t-norm 'Maximum'"));
-    CHECK_THAT(error_of("Engine: x\nInputVariable: a\n  colour: red\n"), Contains("t.fll:3:3: unknown key 'colour' in InputVariable 'a'"));
-    CHECK_THAT(error_of("Engine: x\nInputVariable a\n"), Contains("t.fll:2:1: expected 'key: value'"));
-    CHECK_THAT(error_of("Engine: x\nInputVariable: a\n  term: t Triangle 0 1 2\n  term: t Triangle 0 1 2\n"),
-               Contains("t.fll:4:9: a second term named 't'"));
-    CHECK_THAT(error_of(""), Contains("t.fll: no 'Engine:' found"));
+    for (const auto& c : vigil_test::fll_error_cases()) {
+        INFO(c.text);
+        CHECK(error_of(c.text) == c.message);  // error_of checks that try_parse_fll returns it too
+    }
 }
 
-TEST_CASE("fuzzy fll: load_fll of a missing file") {
-    CHECK_THROWS_WITH(fz::load_fll("/nonexistent/risk.fll"), Catch::Matchers::Contains("cannot open '/nonexistent/risk.fll'"));
+TEST_CASE("fuzzy fll: try_parse_fll gives the engine parse_fll gives") {
+    for (const char* file : {"tipping.fll", "shapes.fll", "gaps.fll"}) {
+        const std::string text = vigil_test::fusion_data(file);
+        const auto tried = fz::try_parse_fll(text, file);
+        REQUIRE(tried.has_value());
+        CHECK(fz::to_fll(*tried) == fz::to_fll(fz::parse_fll(text, file)));  // FLL writes every field
+    }
+}
+
+TEST_CASE("fuzzy fll: try_load_fll and load_fll report missing, unreadable and malformed files alike") {
+    const auto data = std::filesystem::path(__FILE__).parent_path() / "data";
+    check_same_error([] { return fz::try_load_fll("/nonexistent/risk.fll"); }, [] { return fz::load_fll("/nonexistent/risk.fll"); },
+                     "load_fll: cannot open '/nonexistent/risk.fll': no such file");
+    check_same_error([&] { return fz::try_load_fll(data.string()); }, [&] { return fz::load_fll(data.string()); },
+                     "load_fll: cannot open '" + data.string() + "': not a regular file");
+    // A malformed file: the message names the path as the source.
+    const auto bad = std::filesystem::temp_directory_path() / "vigil_test_fuzzy_bad.fll";
+    std::ofstream(bad) << head << "  rule: if speed is medium then brake is soft\n";
+    check_same_error([&] { return fz::try_load_fll(bad.string()); }, [&] { return fz::load_fll(bad.string()); },
+                     bad.string() + ":20:21: unknown term 'medium' of input variable 'speed' (expected one of: slow, fast)");
+    std::filesystem::remove(bad);
+    // A valid file: the engine parse_fll makes of its text.
+    const auto loaded = fz::try_load_fll((data / "tipping.fll").string());
+    REQUIRE(loaded.has_value());
+    CHECK(fz::to_fll(*loaded) == fz::to_fll(fz::parse_fll(vigil_test::fusion_data("tipping.fll"))));
+    CHECK(fz::to_fll(fz::load_fll((data / "tipping.fll").string())) == fz::to_fll(*loaded));
+}
+
+TEST_CASE("fuzzy fll: try_to_fll and try_rule_text return what FLL cannot express") {
+    auto e = fz::parse_fll(head + "  rule: if speed is slow and speed is not fast then brake is soft with 0.5\n");
+    const auto& rule = e.rule_blocks[0].rules[0];
+    // Valid: the text as written (parenthesised), the same from both forms.
+    CHECK(fz::try_rule_text(e, rule).value() == "if (speed is slow and speed is not fast) then brake is soft with 0.5");
+    CHECK(fz::rule_text(e, rule) == "if (speed is slow and speed is not fast) then brake is soft with 0.5");
+    CHECK(fz::try_to_fll(e).value() == fz::to_fll(e));
+    // "not (a and b)" has no FLL spelling.
+    fz::rule_spec negated = rule;
+    negated.antecedent.push_back({fz::rule_spec::op::negate, 0, 0});
+    const std::string no_compound_not = "rule_text: FLL can negate only a proposition ('x is not t'), not a compound expression";
+    check_same_error([&] { return fz::try_rule_text(e, negated); }, [&] { return fz::rule_text(e, negated); }, no_compound_not);
+    // A rule that is not well-formed over the engine is an error, not an out-of-bounds read.
+    fz::rule_spec dangling = rule;
+    dangling.consequents[0].term = 7;
+    check_same_error([&] { return fz::try_rule_text(e, dangling); }, [&] { return fz::rule_text(e, dangling); },
+                     "fuzzy engine: a rule names an output term that does not exist");
+    auto with_negated = e;
+    with_negated.rule_blocks[0].rules.push_back(negated);
+    check_same_error([&] { return fz::try_to_fll(with_negated); }, [&] { return fz::to_fll(with_negated); }, no_compound_not);
+    e.inputs[0].range_policy = fz::out_of_range::error;
+    check_same_error([&] { return fz::try_to_fll(e); }, [&] { return fz::to_fll(e); },
+                     "to_fll: input 'speed' uses out_of_range::error, which FLL cannot express");
 }
 
 TEST_CASE("fuzzy fll: written and read back, the engine evaluates identically") {
