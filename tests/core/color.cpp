@@ -74,6 +74,21 @@ TEST_CASE("color: grey of primaries by hand") {
     CHECK(to_gray(rgb32f{0.5f, 0.5f, 0.5f}) == Approx(0.5f));
 }
 
+TEST_CASE("color: to_gray and to_hsv take an owning image or a mutable view (primaries by hand)") {
+    image<rgb8> img(3, 1);
+    img(0, 0) = {255, 0, 0};
+    img(1, 0) = {0, 255, 0};
+    img(2, 0) = {0, 0, 255};
+    const image<gray8> grey = to_gray(img);  // the weights worked by hand in the test above
+    CHECK(int(grey(0, 0)) == 76);
+    CHECK(int(grey(1, 0)) == 150);
+    CHECK(int(grey(2, 0)) == 29);
+    const image<hsv8> hsv = to_hsv(img.view());  // OpenCV's 8-bit hue is degrees / 2
+    CHECK(int(hsv(0, 0).h) == 0);
+    CHECK(int(hsv(1, 0).h) == 60);
+    CHECK(int(hsv(2, 0).h) == 120);
+}
+
 TEST_CASE("color: 8-bit HSV of primaries and a few colours by hand") {
     // OpenCV's 8-bit hue is degrees / 2.
     CHECK(to_hsv(rgb8{255, 0, 0}) == hsv8{0, 255, 255});

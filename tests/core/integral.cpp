@@ -6,6 +6,7 @@
 #include <random>
 #include <vigil/core/image.hpp>
 #include <vigil/core/integral.hpp>
+#include <vigil/core/statistics.hpp>
 
 #include "test_data.hpp"
 #include "test_images.hpp"
@@ -61,6 +62,29 @@ TEST_CASE("integral: a 3x2 image by hand") {
     CHECK(t(3, 1) == 3);
     CHECK(t(2, 2) == 11);
     CHECK(t(0, 2) == t(1, 1));
+}
+
+TEST_CASE("integral: owning images and mutable views are accepted where views are (the 3x2 image by hand)") {
+    // The same sums as the hand-worked test above, reached without spelling out const views.
+    image<gray8> img(3, 2);
+    const std::uint8_t px[] = {1, 2, 3, 4, 5, 6};
+    for (int i = 0; i < 6; ++i) img(i % 3, i / 3) = px[i];
+    image<std::int32_t> sum(4, 3), tilted(4, 3);
+    image<double> sq(4, 3);
+    integral(img, sum);                      // owning source and output
+    CHECK(sum(3, 2) == 21);
+    integral(img.view(), sum.view(), sq);    // mutable source view, mixed outputs
+    CHECK(sum(2, 2) == 12);
+    CHECK(sq(3, 2) == 1 + 4 + 9 + 16 + 25 + 36);
+    tilted_integral(img, tilted);
+    CHECK(tilted(2, 2) == 11);
+    CHECK(rect_sum(sum, {2, 0, 1, 2}) == 9);         // owning integral
+    CHECK(rect_sum(sum.view(), {1, 1, 1, 1}) == 5);  // mutable view of it
+    CHECK(tilted_rect_sum(tilted, {1, 0, 1, 1}) == 1 + 4);  // pixels (0, 0) and (0, 1) by the definition above tilted_rect_sum
+    const integral_image<> from_image(img);
+    CHECK(from_image.sum({0, 0, 3, 2}) == 21);
+    CHECK(mean(img) == 3.5);                  // 21 / 6
+    CHECK(variance(img.view()) == Approx(35.0 / 12));  // (1..6): E[x^2] - E[x]^2 = 91/6 - 12.25
 }
 
 TEST_CASE("integral: every entry equals the brute-force definition") {

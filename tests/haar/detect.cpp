@@ -8,6 +8,7 @@
 #include <thread>
 #include <vigil/haar.hpp>
 
+#include "reference.hpp"
 #include "test_data.hpp"
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/core/utility.hpp>
@@ -64,6 +65,25 @@ std::vector<std::array<int, 5>> sorted(const std::vector<cv::Rect>& r, const std
 }
 
 }  // namespace
+
+TEST_CASE("detect: the shared reference detections are OpenCV's, and vigil's") {
+    for (const auto& r : vigil_test::reference_detections()) {
+        const auto image = vigil_test::data_file(r.image);
+        const auto file = vigil_test::data_file(r.cascade);
+        if (!image || !file) return;
+        INFO(r.image << " " << r.cascade);
+        const cv::Mat grey = cv::imread(image->string(), cv::IMREAD_GRAYSCALE);
+        cv::CascadeClassifier theirs(file->string());
+        std::vector<cv::Rect> rects;
+        std::vector<int> neighbours;
+        theirs.detectMultiScale(grey, rects, neighbours, r.scale_factor, r.min_neighbors, 0, cv::Size());
+        CHECK(sorted(rects, neighbours) == r.boxes);
+        detect_params p;
+        p.scale_factor = r.scale_factor;
+        p.min_neighbors = r.min_neighbors;
+        CHECK(sorted(detect(load_cascade(*file), view_of(grey), p)) == r.boxes);
+    }
+}
 
 TEST_CASE("detect: 1, 2 and 8 threads, repeated and reordered calls give the same rectangles") {
     const auto& f = data();

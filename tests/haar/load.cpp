@@ -8,6 +8,7 @@
 #include <vigil/haar/load.hpp>
 
 #include "error_forms.hpp"
+#include "reference.hpp"
 #include "test_data.hpp"
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/core/persistence.hpp>
@@ -172,6 +173,14 @@ TEST_CASE("load: malformed input names the element and the line") {
                           Contains("neither an opencv-cascade-classifier"));
         CHECK_THROWS_WITH(parse_cascade("<html></html>", "n.xml"), Contains("expected <opencv_storage>"));
         CHECK_THROWS_WITH(load_cascade("/nonexistent/cascade.xml"), Contains("load_cascade: cannot open '/nonexistent/cascade.xml': no such file"));
+    }
+}
+
+TEST_CASE("load: the shared malformed cascades give their full messages, thrown and returned") {
+    for (const auto& c : vigil_test::cascade_error_cases()) {
+        INFO(c.text);
+        vigil_test::check_same_error([&] { return try_parse_cascade(c.text, "t.xml"); }, [&] { return parse_cascade(c.text, "t.xml"); },
+                                     c.message);
     }
 }
 

@@ -10,6 +10,7 @@
 #include <vigil/io/pfm.hpp>
 
 #include "error_forms.hpp"
+#include "samples.hpp"
 #include "padded_buffer.hpp"
 #include "test_data.hpp"
 
@@ -112,6 +113,13 @@ TEST_CASE("pfm: malformed files give vigil::error") {
     } catch (const vigil::error& e) {
         CHECK(std::string(e.what()).find("disp.pfm") != std::string::npos);
         CHECK(std::string(e.what()).find("8 data bytes") != std::string::npos);
+    }
+}
+
+TEST_CASE("pfm: the shared malformed files give their full messages, thrown and returned") {
+    for (const auto& c : vigil_test::pfm_error_cases()) {
+        INFO(c.text);
+        vigil_test::check_same_error([&] { return try_parse_pfm(c.text, "disp.pfm"); }, [&] { return parse_pfm(c.text, "disp.pfm"); }, c.message);
     }
 }
 

@@ -575,5 +575,14 @@ template <class Src>
     to_hsv(src, out.view());
     return out;
 }
+/// to_gray and to_hsv of an owning colour image or a mutable view.
+template <readable_image V>
+[[nodiscard]] image<gray8> to_gray(const V& src) {
+    return to_gray(as_const_view(src));
+}
+template <readable_image V>
+[[nodiscard]] image<hsv8> to_hsv(const V& src) {
+    return to_hsv(as_const_view(src));
+}
 
 }  // namespace vigil::inline VIGIL_ABI

@@ -9,6 +9,7 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <type_traits>
 
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
@@ -114,5 +115,38 @@ private:
     std::size_t alignment_ = default_row_alignment;
     std::ptrdiff_t stride_bytes_ = 0;
 };
+
+// ---- image-like arguments ------------------------------------------------------------------
+// The kernels are templates over the pixel type, written for views: integral(image_view<const
+// Src>, image_view<Sum>). Template deduction does not look through conversions, so an owning
+// image or a mutable view would not match them; the overloads for those (next to each kernel)
+// turn their arguments into views with these two functions first.
+
+/// The read-only view of a view (of any constness) or of an image.
+template <class T>
+[[nodiscard]] constexpr image_view<const T> as_const_view(const image_view<T>& v) noexcept {
+    return v;
+}
+template <class T>
+[[nodiscard]] image_view<const T> as_const_view(const image<T>& i) noexcept {
+    return i.cview();
+}
+/// The writable view of a mutable view or of an image.
+template <class T>
+    requires(!std::is_const_v<T>)
+[[nodiscard]] constexpr image_view<T> as_mutable_view(const image_view<T>& v) noexcept {
+    return v;
+}
+template <class T>
+[[nodiscard]] image_view<T> as_mutable_view(image<T>& i) noexcept {
+    return i.view();
+}
+
+/// Something the kernels read: an image_view<T> or image_view<const T>, or an image<T>.
+template <class X>
+concept readable_image = requires(const X& x) { as_const_view(x); };
+/// Something the kernels write: an image_view<T> of non-const T, or an image<T>.
+template <class X>
+concept writable_image = requires(X& x) { as_mutable_view(x); };
 
 }  // namespace vigil::inline VIGIL_ABI

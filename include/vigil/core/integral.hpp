@@ -494,6 +494,31 @@ template <class Tilted>
            at(r.x + r.width - r.height, r.y + r.width + r.height);
 }
 
+/// The integrals for owning images and mutable views (see readable_image in core/image.hpp):
+/// integral(img, sum_img) as integral(img.cview(), sum_img.view()). For views of the exact types
+/// the overloads above are more specialised and chosen.
+template <readable_image In, writable_image Sum>
+void integral(const In& src, Sum&& sum) {
+    integral(as_const_view(src), as_mutable_view(sum));
+}
+template <readable_image In, writable_image Sum, writable_image SqSum>
+void integral(const In& src, Sum&& sum, SqSum&& sqsum) {
+    integral(as_const_view(src), as_mutable_view(sum), as_mutable_view(sqsum));
+}
+template <readable_image In, writable_image Tilted>
+void tilted_integral(const In& src, Tilted&& tilted) {
+    tilted_integral(as_const_view(src), as_mutable_view(tilted));
+}
+/// rect_sum and tilted_rect_sum for an owning integral image or a mutable view of one.
+template <readable_image Integral>
+[[nodiscard]] constexpr auto rect_sum(const Integral& sum, const rect<int>& r) {
+    return rect_sum(as_const_view(sum), r);
+}
+template <readable_image Integral>
+[[nodiscard]] constexpr auto tilted_rect_sum(const Integral& tilted, const rect<int>& r) {
+    return tilted_rect_sum(as_const_view(tilted), r);
+}
+
 /// Owning upright integral and squared integral of an image, with O(1) rectangle statistics.
 template <class Sum = std::int32_t, class SqSum = double>
 class integral_image {
@@ -506,6 +531,8 @@ public:
     }
     template <class Src>
     explicit integral_image(image_view<Src> src) : integral_image(image_view<const Src>(src)) {}
+    template <class Src>
+    explicit integral_image(const image<Src>& src) : integral_image(src.cview()) {}
 
     [[nodiscard]] image_view<const Sum> sum() const noexcept { return sum_.view(); }
     [[nodiscard]] image_view<const SqSum> squared_sum() const noexcept { return sqsum_.view(); }

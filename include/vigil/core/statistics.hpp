@@ -10,6 +10,7 @@
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
 #include "vigil/core/geometry.hpp"
+#include "vigil/core/image.hpp"
 #include "vigil/core/image_view.hpp"
 #include "vigil/core/pixel.hpp"
 
@@ -73,12 +74,16 @@ template <class T>
     return statistics(sub(view, r));
 }
 
+/// statistics of an owning image.
 template <class T>
-[[nodiscard]] constexpr double mean(image_view<const T> view) { return statistics(view).mean; }
-template <class T>
-[[nodiscard]] constexpr double variance(image_view<const T> view) { return statistics(view).variance; }
-template <class T>
-[[nodiscard]] double standard_deviation(image_view<const T> view) { return statistics(view).standard_deviation(); }
+[[nodiscard]] mean_variance statistics(const image<T>& img) { return statistics(img.cview()); }
+
+template <readable_image V>
+[[nodiscard]] constexpr double mean(const V& view) { return statistics(as_const_view(view)).mean; }
+template <readable_image V>
+[[nodiscard]] constexpr double variance(const V& view) { return statistics(as_const_view(view)).variance; }
+template <readable_image V>
+[[nodiscard]] double standard_deviation(const V& view) { return statistics(as_const_view(view)).standard_deviation(); }
 
 /// The book's weight of the mode in the hybrid intensity, Eq. 5.1: "alpha = 0.66 assumes a double
 /// importance of mode intensity compared to mean intensity" (Sect. 5.5.2).
