@@ -4,7 +4,8 @@ find_package(Catch2 2 REQUIRED)
 add_library(vigil_catch_main OBJECT support/catch_main.cpp)
 target_link_libraries(vigil_catch_main PUBLIC Catch2::Catch2 vigil_program)
 
-# Every folder tests/<layer>/ mirrors include/vigil/<layer>/: its *.cpp files form one test
+# Every folder tests/<layer>/ mirrors include/vigil/<layer>/ (tests/interop: vigil/interop/, whose
+# OpenCV bridge is tested where OpenCV is found): its *.cpp files form one test
 # program vigil_test_<layer>. New test files are picked up without editing this file.
 file(GLOB VIGIL_TEST_LAYERS LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 set(VIGIL_NOT_LAYERS static header consumer support compile_fail fuzz noexcept)
@@ -40,7 +41,8 @@ foreach(header IN LISTS VIGIL_HEADERS)
   endif()
   file(READ "${header}" text)
   if((text MATCHES "#include <Eigen/" AND NOT TARGET vigil::eigen) OR
-     (text MATCHES "#include <stb_image" AND NOT TARGET vigil::io))
+     (text MATCHES "#include <stb_image" AND NOT TARGET vigil::io) OR
+     (text MATCHES "#include <opencv2/" AND NOT OpenCV_FOUND))
     continue()
   endif()
   string(MAKE_C_IDENTIFIER "${rel}" id)
@@ -57,11 +59,11 @@ foreach(header IN LISTS VIGIL_HEADERS)
   list(APPEND VIGIL_HEADER_TUS "${tu}")
 endforeach()
 add_library(vigil_header_tests OBJECT ${VIGIL_HEADER_TUS})
-target_link_libraries(vigil_header_tests PRIVATE vigil_program)
+target_link_libraries(vigil_header_tests PRIVATE vigil_program vigil_peers)  # peers: interop/opencv.hpp
 # The same translation units for an embedded code base: every public header compiles on its own
 # with exceptions and RTTI off (vigil/core/error.hpp's no-exceptions mode).
 add_library(vigil_header_tests_noexcept OBJECT ${VIGIL_HEADER_TUS})
-target_link_libraries(vigil_header_tests_noexcept PRIVATE vigil_program)
+target_link_libraries(vigil_header_tests_noexcept PRIVATE vigil_program vigil_peers)
 target_compile_options(vigil_header_tests_noexcept PRIVATE -fno-exceptions -fno-rtti)
 
 # tests/noexcept: programs built with -fno-exceptions -fno-rtti, as embedded code bases build, one
