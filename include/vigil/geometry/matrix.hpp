@@ -88,12 +88,14 @@ template <class T, std::size_t R, std::size_t C>
 template <class T, std::size_t R, std::size_t K, std::size_t C>
 [[nodiscard]] constexpr fixed_matrix<T, R, C> operator*(const fixed_matrix<T, R, K>& a,
                                                         const fixed_matrix<T, K, C>& b) noexcept {
+    // Row by row, adding a(r, k) times row k of b: each entry sums its products in k order, as
+    // the inner-product loop would (the same roundings), while the innermost loop runs along
+    // contiguous rows of b and m, which the compiler vectorises.
     fixed_matrix<T, R, C> m{};
     for (std::size_t r = 0; r < R; ++r)
-        for (std::size_t c = 0; c < C; ++c) {
-            T s{};
-            for (std::size_t k = 0; k < K; ++k) s += a(r, k) * b(k, c);
-            m(r, c) = s;
+        for (std::size_t k = 0; k < K; ++k) {
+            const T ark = a(r, k);
+            for (std::size_t c = 0; c < C; ++c) m(r, c) += ark * b(k, c);
         }
     return m;
 }

@@ -59,6 +59,67 @@ constexpr bool all_finite(const fixed_matrix<T, R, C>& m) {
     return true;
 }
 
+// Kalman models are sparse (the face tracker's A has 13 non-zeros of 49, H 3 of 21), and A and H
+// are public members of kalman_filter that a caller may change between steps: each step lists
+// their non-zero entries once (sparse_rows) and the products below visit only those. Each entry
+// still sums its products in the order of the dense product, so skipping changes no value but the
+// sign of an exact zero (P is finite: 0 * P is 0).
+
+/// The non-zero entries of each row of an R x K matrix: column index and value.
+template <class T, std::size_t R, std::size_t K>
+struct sparse_rows {
+    std::size_t count[R]{};
+    std::size_t column[R][K]{};
+    T value[R][K]{};
+    constexpr explicit sparse_rows(const fixed_matrix<T, R, K>& a) {
+        for (std::size_t r = 0; r < R; ++r)
+            for (std::size_t k = 0; k < K; ++k) {
+                const T v = a(r, k);
+                column[r][count[r]] = k;  // written always, kept only when v != 0 (no branch)
+                value[r][count[r]] = v;
+                count[r] += v != T{} ? 1 : 0;
+            }
+    }
+};
+
+/// a * b, row by row over b (contiguous: vectorised).
+template <class T, std::size_t R, std::size_t K, std::size_t C>
+constexpr fixed_matrix<T, R, C> sparse_product(const sparse_rows<T, R, K>& a, const fixed_matrix<T, K, C>& b) {
+    fixed_matrix<T, R, C> m{};
+    for (std::size_t r = 0; r < R; ++r)
+        for (std::size_t n = 0; n < a.count[r]; ++n) {
+            const T v = a.value[r][n];
+            const std::size_t k = a.column[r][n];
+            for (std::size_t c = 0; c < C; ++c) m(r, c) += v * b(k, c);
+        }
+    return m;
+}
+/// x * a^T.
+template <class T, std::size_t R, std::size_t K, std::size_t C>
+constexpr fixed_matrix<T, R, C> transposed_sparse_product(const fixed_matrix<T, R, K>& x, const sparse_rows<T, C, K>& a) {
+    fixed_matrix<T, R, C> m{};
+    for (std::size_t r = 0; r < R; ++r)
+        for (std::size_t c = 0; c < C; ++c) {
+            T s{};
+            for (std::size_t n = 0; n < a.count[c]; ++n) s += x(r, a.column[c][n]) * a.value[c][n];
+            m(r, c) = s;
+        }
+    return m;
+}
+/// x * a^T + q for a symmetric result: the upper triangle, mirrored.
+template <class T, std::size_t N, std::size_t K>
+constexpr fixed_matrix<T, N, N> symmetric_product(const fixed_matrix<T, N, K>& x, const sparse_rows<T, N, K>& a,
+                                                 const fixed_matrix<T, N, N>& q) {
+    fixed_matrix<T, N, N> m{};
+    for (std::size_t i = 0; i < N; ++i)
+        for (std::size_t j = i; j < N; ++j) {
+            T s{};
+            for (std::size_t n = 0; n < a.count[j]; ++n) s += x(i, a.column[j][n]) * a.value[j][n];
+            m(i, j) = m(j, i) = s + q(i, j);
+        }
+    return m;
+}
+
 }  // namespace detail
 
 /// x_k = A x_{k-1} + B u_{k-1} + w (Eq. 4.81), z_k = H x_k + v (Eq. 4.82), w ~ N(0, Q), v ~ N(0, R)
@@ -87,17 +148,14 @@ public:
     state_matrix covariance = state_matrix::identity();  ///< P
 
     /// Time update without control, Eq. 4.94-4.95: x- = A x+, P- = A P+ A^T + Q.
-    constexpr void predict() {
-        state = transition * state;
-        propagate_covariance();
-    }
+    constexpr void predict() { propagate(detail::sparse_rows<T, State, State>(transition)); }
     /// Time update with control input u: x- = A x+ + B u.
     constexpr void predict(const control_vector& u)
         requires(Control > 0)
     {
         if (!detail::all_finite(u)) fail("kalman_filter::predict: control input is not finite");
-        state = transition * state + control * u;
-        propagate_covariance();
+        propagate(detail::sparse_rows<T, State, State>(transition));
+        state = state + control * u;
     }
 
     /// Measurement update, Eq. 4.96-4.98: K = P- H^T (H P- H^T + R)^-1, x+ = x- + K (z - H x-),
@@ -126,8 +184,9 @@ private:
     /// The update; nullptr, or the message of the failure (the filter then unchanged).
     constexpr const char* update_or_failure(const measurement_vector& z) {
         if (!detail::all_finite(z)) return "kalman_filter::update: measurement is not finite";
-        const fixed_matrix<T, Measurement, State> hp = measurement * covariance;
-        const measurement_covariance s = hp * transpose(measurement) + measurement_noise;
+        const detail::sparse_rows<T, Measurement, State> h(measurement);
+        const fixed_matrix<T, Measurement, State> hp = detail::sparse_product(h, covariance);  // H P
+        const measurement_covariance s = detail::symmetric_product(hp, h, measurement_noise);  // H P H^T + R
         // K^T = S^-1 H P (S and P symmetric).
         fixed_matrix<T, Measurement, State> kt = hp;
         switch (detail::solve(s, kt)) {
@@ -136,21 +195,29 @@ private:
             case detail::solve_failure::none: break;
         }
         const gain_matrix k = transpose(kt);
-        innovation_ = z - measurement * state;
+        innovation_ = z - detail::sparse_product(h, state);
         state = state + k * innovation_;
-        const state_matrix i_kh = state_matrix::identity() - k * measurement;
-        covariance = symmetric(i_kh * covariance * transpose(i_kh) + k * measurement_noise * transpose(k));
+        // Joseph form, P+ = L P L^T + K R K^T with L = I - K H, associated so that it costs no more
+        // than Eq. 4.98: L P = P - K (H P); L P L^T = L P - (L P H^T) K^T; so
+        // P+ = L P + (K R - L P H^T) K^T, the upper triangle computed and mirrored (exactly
+        // symmetric). The bracket is the gain equation's residual K S - P H^T: its first-order
+        // terms in a rounding error of K cancel, as in the Joseph form written out.
+        const state_matrix lp = covariance - k * hp;
+        const gain_matrix correction = k * measurement_noise - detail::transposed_sparse_product(lp, h);
+        state_matrix next{};
+        for (std::size_t i = 0; i < State; ++i)
+            for (std::size_t j = i; j < State; ++j) {
+                T c{};
+                for (std::size_t m = 0; m < Measurement; ++m) c += correction(i, m) * kt(m, j);
+                next(i, j) = next(j, i) = lp(i, j) + c;
+            }
+        covariance = next;
         gain_ = k;
         return nullptr;
     }
-    constexpr void propagate_covariance() {
-        covariance = symmetric(transition * covariance * transpose(transition) + process_noise);
-    }
-    static constexpr state_matrix symmetric(const state_matrix& p) {
-        state_matrix out = p;
-        for (std::size_t r = 0; r < State; ++r)
-            for (std::size_t c = r + 1; c < State; ++c) out(r, c) = out(c, r) = (p(r, c) + p(c, r)) / T{2};
-        return out;
+    constexpr void propagate(const detail::sparse_rows<T, State, State>& a) {  // x = A x, P = A P A^T + Q
+        state = detail::sparse_product(a, state);
+        covariance = detail::symmetric_product(detail::sparse_product(a, covariance), a, process_noise);
     }
 
     measurement_vector innovation_{};
