@@ -4,12 +4,16 @@
 // vehicle cascades), scale factors 1.1 and 1.2, minimum neighbours 0 and 3. Truth: OpenCV's
 // rectangles and neighbour counts; a difference in any rectangle fails the test.
 //
-// The full sweep (all images of dlib_faces_landmarks, yale_faces_original, kitti_object_sample,
-// udacity_highway_rear and 100 of extended_yale_b_cropped) runs in optimised builds (NDEBUG) or
-// with -DVIGIL_FULL_SWEEP=1 (or the environment variable VIGIL_FULL_SWEEP=1; =0 skips it); debug
-// builds run a representative subset and print a SKIPPED line. Measured: 296 images, 8288
-// comparisons, about 35 min wall on a 2-core machine shared with other builds (OpenCV 1500 s,
-// vigil 610 s of that); expect roughly a quarter of it on two dedicated cores.
+// Three sizes:
+// - a representative subset (4 images, scale factor 1.2, with the detectMultiScale3 scores) in
+//   every build;
+// - a fixed sample in optimised builds (NDEBUG): every 12th image of the full list below (25
+//   images, both scale factors, both neighbour values: 700 comparisons), what CI runs;
+// - the full sweep (all images of dlib_faces_landmarks, yale_faces_original, kitti_object_sample,
+//   udacity_highway_rear and 100 of extended_yale_b_cropped: 296 images, 8288 comparisons) only
+//   when asked, with VIGIL_FULL_SWEEP=1 in the environment (scripts/bench does), or
+//   -DVIGIL_FULL_SWEEP=1. Measured: about 35 min wall on a 2-core machine shared with other builds
+//   (OpenCV 1600 s, vigil 680 s of that); the sample takes a twelfth.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -31,11 +35,7 @@
 #endif
 
 #ifndef VIGIL_FULL_SWEEP
-#ifdef NDEBUG
-#define VIGIL_FULL_SWEEP 1
-#else
 #define VIGIL_FULL_SWEEP 0
-#endif
 #endif
 
 #if VIGIL_HAVE_OPENCV
@@ -179,16 +179,10 @@ TEST_CASE("equivalence: a representative subset matches cv::CascadeClassifier ex
     CHECK(t.identical == t.total);
 }
 
-TEST_CASE("equivalence: the full sweep over all listed images (optimised builds)") {
-    // At run time VIGIL_FULL_SWEEP=0 in the environment skips it, VIGIL_FULL_SWEEP=1 forces it.
-    const char* env = std::getenv("VIGIL_FULL_SWEEP");
-    const bool run = env && *env ? std::string(env) != "0" : VIGIL_FULL_SWEEP;
-    if (!run) {
-        vigil_test::skipped("full cascade equivalence sweep runs only in optimised builds (NDEBUG, or VIGIL_FULL_SWEEP=1)");
-        return;
-    }
-    if (cascades().size() < 7) return;
-    cv::setNumThreads(-1);  // OpenCV's default threads; the set of rectangles does not depend on them
+namespace {
+
+/// The full sweep's images, in a fixed order.
+std::vector<fs::path> sweep_images() {
     std::vector<fs::path> files;
     for (const auto& folder : {"dlib_faces_landmarks", "yale_faces_original/pgm", "kitti_object_sample/image_2",
                                "udacity_highway_rear", "udacity_highway_rear/camera_cal"}) {
@@ -197,12 +191,45 @@ TEST_CASE("equivalence: the full sweep over all listed images (optimised builds)
     }
     const auto yale_b = images_in("extended_yale_b_cropped", 100, true);
     files.insert(files.end(), yale_b.begin(), yale_b.end());
+    return files;
+}
+
+void sweep(const char* label, const std::vector<fs::path>& files) {
+    if (cascades().size() < 7) return;
+    cv::setNumThreads(-1);  // OpenCV's default threads; the set of rectangles does not depend on them
     tally t;
     const auto start = std::chrono::steady_clock::now();
     for (const auto& f : files) compare_image(f, {1.1, 1.2}, t, 2);
     std::cout << files.size() << " images x " << cascades().size() << " cascades x 2 scale factors x 2 neighbour values\n";
-    report("full sweep", t, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    report(label, t, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     CHECK(t.identical == t.total);
+}
+
+bool full_sweep_requested() {
+    const char* env = std::getenv("VIGIL_FULL_SWEEP");
+    return env && *env ? std::string(env) != "0" : VIGIL_FULL_SWEEP;
+}
+
+}  // namespace
+
+TEST_CASE("equivalence: a fixed sample of the full sweep, every 12th image (optimised builds)") {
+#ifdef NDEBUG
+    if (full_sweep_requested()) return;  // the full sweep below covers it
+    const auto all = sweep_images();
+    std::vector<fs::path> sample;
+    for (std::size_t i = 0; i < all.size(); i += 12) sample.push_back(all[i]);
+    sweep("sample (every 12th image)", sample);
+#else
+    vigil_test::skipped("the sampled cascade equivalence sweep runs in optimised builds (NDEBUG)");
+#endif
+}
+
+TEST_CASE("equivalence: the full sweep over all listed images (VIGIL_FULL_SWEEP=1)") {
+    if (!full_sweep_requested()) {
+        vigil_test::skipped("full cascade equivalence sweep runs when asked: VIGIL_FULL_SWEEP=1 (scripts/bench)");
+        return;
+    }
+    sweep("full sweep", sweep_images());
 }
 #else
 TEST_CASE("equivalence: OpenCV comparison") { vigil_test::skipped("OpenCV not installed"); }
