@@ -75,9 +75,7 @@ struct fuzzy_case {
             double diff = 0;
             for (std::size_t i = 0; i < inputs.size(); ++i)
                 diff = std::max({diff, std::abs(out_static[i] - out_peer[i]), std::abs(out_runtime[i] - out_peer[i])});
-            char text[64];
-            std::snprintf(text, sizeof text, "%smax |diff| %.0e", diff > 1e-9 ? "DIFFERENT: " : "", diff);
-            return std::string(text);
+            return vigil_bench::max_difference(diff, 1e-9);
         };
 #else
         c.note = "fuzzylite not installed: vigil's times only";

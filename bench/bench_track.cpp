@@ -105,9 +105,7 @@ int main(int argc, char** argv) {
             for (int k = 0; k < steps; ++k)
                 for (std::size_t i = 0; i < states; ++i)
                     diff = std::max(diff, std::abs(ours[static_cast<std::size_t>(k)][i] - theirs[static_cast<std::size_t>(k)][i]));
-            char text[64];
-            std::snprintf(text, sizeof text, "%sstates max |diff| %.0e", diff > 1e-6 ? "DIFFERENT: " : "", diff);
-            return std::string(text);
+            return vigil_bench::max_difference(diff, 1e-6, "states ");
         };
 #else
         c.note = "OpenCV not installed: vigil's time only";

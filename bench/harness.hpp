@@ -59,6 +59,14 @@ inline double median(std::vector<double> v) {
     return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+/// The outputs column for values compared numerically: "<what>max |diff| 3e-16", marked
+/// "DIFFERENT: " (which fails the bench) when the difference exceeds `tolerance`.
+inline std::string max_difference(double diff, double tolerance, const char* what = "") {
+    char text[96];
+    std::snprintf(text, sizeof text, "%s%smax |diff| %.0e", diff > tolerance || diff != diff ? "DIFFERENT: " : "", what, diff);
+    return text;
+}
+
 /// A contender: its name and one unit of its work (e.g. one detect call on the case's image).
 struct contender {
     std::string name;
