@@ -3,8 +3,8 @@
 // are noisy; callgrind's instruction count of the call is the stable figure of the engine's speed.
 //
 //   detect_once <cascade.xml> [scale_factor=1.1] [min_size=24] [path=simd|scalar|opencv] [photo]
-//   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='vigil::*::detect(*' \
-//            build/bench/detect_once haarcascade_frontalface_default.xml 1.2 24 simd
+//   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='vigil::*::detect(*'
+//       build/bench/detect_once haarcascade_frontalface_default.xml 1.2 24 simd
 // (path=opencv runs cv::CascadeClassifier::detectMultiScale instead: toggle-collect
 // 'cv::CascadeClassifier::detectMultiScale*'.) Prints the detections.
 #include <cstdio>
