@@ -27,8 +27,8 @@ constexpr double pi = std::numbers::pi;
 /// The paths this machine can run: always the portable one, AVX2 where the CPU has it.
 std::vector<simd_path> paths() {
     std::vector<simd_path> p{simd_path::portable};
-    if (detail::cpu_has_avx2()) p.push_back(simd_path::avx2);
-    else vigil_test::skipped("CPU without AVX2: only the portable colour path is tested");
+    if (detail::cpu_has_avx2_fma()) p.push_back(simd_path::avx2);
+    else vigil_test::skipped("CPU without AVX2/FMA: only the portable colour path is tested");
     return p;
 }
 

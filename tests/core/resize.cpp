@@ -30,10 +30,10 @@ using detail::resize_kernel;
 const std::vector<resize_kernel>& kernels() {
     static const std::vector<resize_kernel> k = [] {
         std::vector<resize_kernel> v{resize_kernel::portable};
-        if (VIGIL_X86_SSE2) v.push_back(resize_kernel::sse2);
+        if (VIGIL_SIMD_X86) v.push_back(resize_kernel::sse2);
         else vigil_test::skipped("vector resize kernels not compiled in (VIGIL_NO_SIMD or not x86-64): only the portable loops are tested");
-        if (VIGIL_X86_SSE2 && detail::cpu_has_avx2()) v.push_back(resize_kernel::avx2);
-        else if (VIGIL_X86_SSE2) vigil_test::skipped("CPU without AVX2: the AVX2 resize kernels are not tested");
+        if (VIGIL_SIMD_X86 && detail::cpu_has_avx2()) v.push_back(resize_kernel::avx2);
+        else if (VIGIL_SIMD_X86) vigil_test::skipped("CPU without AVX2: the AVX2 resize kernels are not tested");
         return v;
     }();
     return k;
@@ -124,8 +124,8 @@ TEST_CASE("resize: same size copies, empty views throw") {
         CHECK_THROWS_AS(detail::resize_linear_exact(none.view(), out.view(), k), vigil::error);
     }
     // A kernel set the build or the CPU lacks is an error when forced (only checkable there).
-    if (!VIGIL_X86_SSE2) CHECK_THROWS_AS(detail::resize_linear(img.view(), out.view(), resize_kernel::sse2), vigil::error);
-    if (!VIGIL_X86_SSE2 || !detail::cpu_has_avx2())
+    if (!VIGIL_SIMD_X86) CHECK_THROWS_AS(detail::resize_linear(img.view(), out.view(), resize_kernel::sse2), vigil::error);
+    if (!VIGIL_SIMD_X86 || !detail::cpu_has_avx2())
         CHECK_THROWS_AS(detail::resize_linear_exact(img.view(), out.view(), resize_kernel::avx2), vigil::error);
 }
 

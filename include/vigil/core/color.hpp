@@ -235,7 +235,7 @@ inline void gray8_row_portable(const std::uint8_t* src, std::uint8_t* dst, std::
         dst[i] = Bgr ? gray_of(src[2], src[1], src[0]) : gray_of(src[0], src[1], src[2]);
 }
 
-#if VIGIL_X86_AVX2
+#if VIGIL_SIMD_X86
 
 // pshufb masks for 16 packed RGB triplets (48 bytes in three 16-byte blocks), per 128-bit lane.
 struct shuffle_masks {
@@ -258,24 +258,22 @@ constexpr shuffle_masks make_shuffle_masks() {
 }
 inline constexpr shuffle_masks shuffle_mask = make_shuffle_masks();
 
-#define VIGIL_AVX2 gnu::target("avx2,fma"), gnu::always_inline
-
-[[VIGIL_AVX2]] inline __m256i avx2_mask(const std::array<std::int8_t, 16>& m) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline __m256i avx2_mask(const std::array<std::int8_t, 16>& m) noexcept {
     return _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(m.data())));
 }
 /// Bytes [p, p+16) in the low lane and [p+48, p+64) in the high lane: 16 pixels per lane.
-[[VIGIL_AVX2]] inline __m256i avx2_load_pair(const std::uint8_t* p) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline __m256i avx2_load_pair(const std::uint8_t* p) noexcept {
     const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
     const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 48));
     return _mm256_inserti128_si256(_mm256_castsi128_si256(lo), hi, 1);
 }
-[[VIGIL_AVX2]] inline void avx2_store_pair(std::uint8_t* p, __m256i v) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline void avx2_store_pair(std::uint8_t* p, __m256i v) noexcept {
     _mm_storeu_si128(reinterpret_cast<__m128i*>(p), _mm256_castsi256_si128(v));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(p + 48), _mm256_extracti128_si256(v, 1));
 }
 /// 32 packed triplets at p -> the three channels in memory order, 32 bytes each
 /// (lane 0: pixels 0-15, lane 1: pixels 16-31).
-[[VIGIL_AVX2]] inline void avx2_split3(const std::uint8_t* p, __m256i& c0, __m256i& c1, __m256i& c2) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline void avx2_split3(const std::uint8_t* p, __m256i& c0, __m256i& c1, __m256i& c2) noexcept {
     const __m256i a0 = avx2_load_pair(p), a1 = avx2_load_pair(p + 16), a2 = avx2_load_pair(p + 32);
     const auto& s = shuffle_mask.split;
     c0 = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(a0, avx2_mask(s[0][0])),
@@ -289,29 +287,29 @@ inline constexpr shuffle_masks shuffle_mask = make_shuffle_masks();
                          _mm256_shuffle_epi8(a2, avx2_mask(s[2][2])));
 }
 /// Output block j (bytes 16 j .. 16 j + 15 of each 16-pixel group) of avx2_merge3.
-[[VIGIL_AVX2]] inline __m256i avx2_merge_block(__m256i c0, __m256i c1, __m256i c2, int j) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline __m256i avx2_merge_block(__m256i c0, __m256i c1, __m256i c2, int j) noexcept {
     const auto& m = shuffle_mask.merge[static_cast<std::size_t>(j)];
     return _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(c0, avx2_mask(m[0])),
                                            _mm256_shuffle_epi8(c1, avx2_mask(m[1]))),
                            _mm256_shuffle_epi8(c2, avx2_mask(m[2])));
 }
 /// The inverse of avx2_split3.
-[[VIGIL_AVX2]] inline void avx2_merge3(std::uint8_t* p, __m256i c0, __m256i c1, __m256i c2) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline void avx2_merge3(std::uint8_t* p, __m256i c0, __m256i c1, __m256i c2) noexcept {
     avx2_store_pair(p, avx2_merge_block(c0, c1, c2, 0));
     avx2_store_pair(p + 16, avx2_merge_block(c0, c1, c2, 1));
     avx2_store_pair(p + 32, avx2_merge_block(c0, c1, c2, 2));
 }
 /// The low (part 0) or high (part 1) 128-bit lane.
-[[VIGIL_AVX2]] inline __m128i avx2_lane(__m256i x, int part) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline __m128i avx2_lane(__m256i x, int part) noexcept {
     return part == 0 ? _mm256_castsi256_si128(x) : _mm256_extracti128_si256(x, 1);
 }
 /// 8 bytes as 8 floats.
-[[VIGIL_AVX2]] inline __m256 avx2_u8_to_ps(__m128i x8) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline __m256 avx2_u8_to_ps(__m128i x8) noexcept {
     return _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(x8));
 }
 /// Four vectors of 8 int32 (pixels 0-7, 8-15, 16-23, 24-31) -> 32 uint8 in pixel order,
 /// in the lane layout of avx2_split3 (lane 0: pixels 0-15).
-[[VIGIL_AVX2]] inline __m256i avx2_pack_u8(__m256i q0, __m256i q1, __m256i q2, __m256i q3) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline __m256i avx2_pack_u8(__m256i q0, __m256i q1, __m256i q2, __m256i q3) noexcept {
     // packs works within lanes: (q0, q1) -> 0-3 8-11 | 4-7 12-15; the permute restores order.
     const __m256i w01 = _mm256_permute4x64_epi64(_mm256_packs_epi32(q0, q1), 0xD8);
     const __m256i w23 = _mm256_permute4x64_epi64(_mm256_packs_epi32(q2, q3), 0xD8);
@@ -332,7 +330,7 @@ inline constexpr shuffle_masks shuffle_mask = make_shuffle_masks();
 // not negative (OpenCV's "h += 180 if h < 0"): min_epu16(t, t - 180) does both at once.
 // The tests compare this with the portable path on all 2^24 colours.
 /// Hue numerators (see hsv_of) in int16 for the 16 pixels of lane `part`.
-[[VIGIL_AVX2]] inline __m256i avx2_hue_numerator(__m256i r, __m256i g, __m256i b, __m256i diff, __m256i is_r,
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline __m256i avx2_hue_numerator(__m256i r, __m256i g, __m256i b, __m256i diff, __m256i is_r,
                                                  __m256i is_g, int part) noexcept {
     const __m256i r16 = _mm256_cvtepu8_epi16(avx2_lane(r, part));
     const __m256i g16 = _mm256_cvtepu8_epi16(avx2_lane(g, part));
@@ -347,7 +345,7 @@ inline constexpr shuffle_masks shuffle_mask = make_shuffle_masks();
 }
 
 /// Saturation (s) and hue + 180 (t) as int32 for the 8 pixels 8q .. 8q+7 of a block.
-[[VIGIL_AVX2]] inline void avx2_hsv_quarter(__m256i v, __m256i diff, const __m256i numerator[2], int q,
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline void avx2_hsv_quarter(__m256i v, __m256i diff, const __m256i numerator[2], int q,
                                             __m256i& s, __m256i& t) noexcept {
     const __m256 one = _mm256_set1_ps(1.0f);
     const __m256 inv_4096 = _mm256_set1_ps(1.0f / 4096.0f);
@@ -380,7 +378,7 @@ inline constexpr shuffle_masks shuffle_mask = make_shuffle_masks();
 // diff = 0 (grey) gives sdiv = 0 and numerator = 0, hence s = h = 0 as in OpenCV.
 // The tests compare this with the portable path on all 2^24 colours.
 template <bool Bgr>
-[[gnu::target("avx2,fma")]] inline void hsv8_row_avx2(const std::uint8_t* src, std::uint8_t* dst,
+[[VIGIL_TARGET_AVX2_FMA]] inline void hsv8_row_avx2(const std::uint8_t* src, std::uint8_t* dst,
                                                       std::ptrdiff_t n) noexcept {
     std::ptrdiff_t i = 0;
     const __m256i k180 = _mm256_set1_epi16(180);
@@ -411,7 +409,7 @@ template <bool Bgr>
 }
 
 /// (b, g, r) int16 pixels 0-3 (high = false) or 4-7 (high = true) of each lane -> int32 grey.
-[[VIGIL_AVX2]] inline __m256i avx2_gray_dot(__m256i b, __m256i g, __m256i r, bool high) noexcept {
+[[VIGIL_TARGET_AVX2_FMA, gnu::always_inline]] inline __m256i avx2_gray_dot(__m256i b, __m256i g, __m256i r, bool high) noexcept {
     // (b, g) pairs times (weight_b, weight_g) with pmaddwd; the rounding term rides along as
     // the pair (r, 1) times (weight_r, 2^14).
     const __m256i w_bg = _mm256_set1_epi32((gray_fixed_g << 16) | gray_fixed_b);
@@ -424,7 +422,7 @@ template <bool Bgr>
 }
 
 template <bool Bgr>
-[[gnu::target("avx2,fma")]] inline void gray8_row_avx2(const std::uint8_t* src, std::uint8_t* dst,
+[[VIGIL_TARGET_AVX2_FMA]] inline void gray8_row_avx2(const std::uint8_t* src, std::uint8_t* dst,
                                                        std::ptrdiff_t n) noexcept {
     std::ptrdiff_t i = 0;
     for (; i + 32 <= n; i += 32, src += 96, dst += 32) {
@@ -448,9 +446,7 @@ template <bool Bgr>
     gray8_row_portable<Bgr>(src, dst, n - i);
 }
 
-#undef VIGIL_AVX2
-
-#endif  // VIGIL_X86_AVX2
+#endif  // VIGIL_SIMD_X86
 
 /// Runs `row(src, dst, n)` over the rows of a conversion, as one long row when both views are
 /// contiguous.
@@ -469,11 +465,11 @@ template <class Src>
 void to_hsv8(image_view<const Src> src, image_view<hsv8> dst, color_path path) {
     require_same_size(src, dst, "to_hsv");
     constexpr bool bgr = is_bgr<Src>;
-    const bool avx2 = use_avx2(path);
+    const bool avx2 = use_avx2_fma(path);
     for_each_row(src, dst, [avx2](const Src* s, hsv8* d, std::ptrdiff_t n) {
         const auto* in = reinterpret_cast<const std::uint8_t*>(s);
         auto* out = reinterpret_cast<std::uint8_t*>(d);
-#if VIGIL_X86_AVX2
+#if VIGIL_SIMD_X86
         if (avx2) return hsv8_row_avx2<bgr>(in, out, n);
 #endif
         (void)avx2;
@@ -485,10 +481,10 @@ template <class Src>
 void to_gray8(image_view<const Src> src, image_view<gray8> dst, color_path path) {
     require_same_size(src, dst, "to_gray");
     constexpr bool bgr = is_bgr<Src>;
-    const bool avx2 = use_avx2(path);
+    const bool avx2 = use_avx2_fma(path);
     for_each_row(src, dst, [avx2](const Src* s, gray8* d, std::ptrdiff_t n) {
         const auto* in = reinterpret_cast<const std::uint8_t*>(s);
-#if VIGIL_X86_AVX2
+#if VIGIL_SIMD_X86
         if (avx2) return gray8_row_avx2<bgr>(in, d, n);
 #endif
         (void)avx2;

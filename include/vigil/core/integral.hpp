@@ -108,9 +108,9 @@ inline void integral_row_u8_scalar(const std::uint8_t* s, int x, int end, const 
 // Per 16 pixels: the 16-bit prefix inside each 128-bit lane by three shift-adds, the low lane's
 // total added to the high lane, then widened to int32, offset by the running row total (kept
 // off the critical path: the carry chain is one add per 16 pixels).
-#if VIGIL_X86_AVX2
+#if VIGIL_SIMD_X86
 template <bool Squares>
-[[gnu::target("avx2,fma,prfchw")]] inline void integral_row_u8_avx2(const std::uint8_t* s, int w,
+[[VIGIL_TARGET_AVX2_PREFETCHW]] inline void integral_row_u8_avx2(const std::uint8_t* s, int w,
                                                                     const std::int32_t* above, std::int32_t* out,
                                                                     const double* above_sq, double* out_sq,
                                                                     const std::int32_t* next,
@@ -186,7 +186,7 @@ template <bool Squares>
 // The maskz forms with a full mask stand in for the plain ones: GCC 12's plain forms warn about
 // an uninitialised operand inside its own headers (GCC bug 105593).
 template <bool Squares>
-[[gnu::target("avx512f,avx512bw,avx512vl,avx2,fma"), gnu::always_inline]] inline void integral_block_avx512(
+[[VIGIL_TARGET_AVX512_PREFETCHW, gnu::always_inline]] inline void integral_block_avx512(
     const std::uint8_t* s, const std::int32_t* above, std::int32_t* out, const double* above_sq, double* out_sq,
     __mmask16 valid, __m512i& carry, __m512i& carry_sq) noexcept {
     const __mmask16 all = 0xFFFF;
@@ -225,7 +225,7 @@ template <bool Squares>
 }
 
 template <bool Squares>
-[[gnu::target("avx512f,avx512bw,avx512vl,avx2,fma,prfchw")]] inline void integral_row_u8_avx512(
+[[VIGIL_TARGET_AVX512_PREFETCHW]] inline void integral_row_u8_avx512(
     const std::uint8_t* s, int w, const std::int32_t* above, std::int32_t* out, const double* above_sq,
     double* out_sq, const std::int32_t* next, const double* next_sq) noexcept {
     __m512i carry = _mm512_setzero_si512(), carry_sq = _mm512_setzero_si512();
@@ -260,7 +260,7 @@ template <class Src, class Sum>
 void integral_sum(image_view<const Src> src, image_view<Sum> sum, simd_path path) {
     start_integrals(src, integral_output<Sum>{sum, largest_value<Src>(), "sum"});
     const int w = src.width();
-#if VIGIL_X86_AVX2
+#if VIGIL_SIMD_X86
     if constexpr (std::is_same_v<Src, std::uint8_t> && std::is_same_v<Sum, std::int32_t>) {
         const bool avx512 = use_avx512(path);
         if (avx512 || use_avx2(path)) {
@@ -307,7 +307,7 @@ void integral_sum_sqsum(image_view<const Src> src, image_view<Sum> sum, image_vi
     const double top = largest_value<Src>();
     start_integrals(src, integral_output<Sum>{sum, top, "sum"}, integral_output<SqSum>{sqsum, top * top, "squared sum"});
     const int w = src.width();
-#if VIGIL_X86_AVX2
+#if VIGIL_SIMD_X86
     if constexpr (std::is_same_v<Src, std::uint8_t> && std::is_same_v<Sum, std::int32_t> &&
                   std::is_same_v<SqSum, double>) {
         const bool avx512 = w <= integral_avx2_max_width && use_avx512(path);
@@ -369,18 +369,18 @@ void integral(image_view<const Src> src, image_view<Sum> sum, image_view<SqSum> 
 
 namespace detail {
 
-#if VIGIL_X86_AVX2
-[[gnu::target("avx2,fma"), gnu::always_inline]] inline __m256i avx2_widen8(const std::uint8_t* p) noexcept {
+#if VIGIL_SIMD_X86
+[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m256i avx2_widen8(const std::uint8_t* p) noexcept {
     return _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
 }
-[[gnu::target("avx2,fma"), gnu::always_inline]] inline __m256i avx2_load8(const std::int32_t* p) noexcept {
+[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m256i avx2_load8(const std::int32_t* p) noexcept {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
 }
 
 /// One row of the tilted recurrence below for 8-bit sources and int32 sums, 8 columns at a time
 /// (the same additions in the same order as the portable loop: identical values).
 template <bool HasAbove>
-[[gnu::target("avx2,fma,prfchw")]] inline void tilted_row_u8_avx2(const std::uint8_t* s, const std::uint8_t* s_above,
+[[VIGIL_TARGET_AVX2_PREFETCHW]] inline void tilted_row_u8_avx2(const std::uint8_t* s, const std::uint8_t* s_above,
                                                                   const std::int32_t* t_above, std::int32_t* t,
                                                                   const std::int32_t* q_prev,
                                                                   const std::int32_t* q_prev2, std::int32_t* q_now,
@@ -420,7 +420,7 @@ void tilted_integral(image_view<const Src> src, image_view<Tilted> tilted, simd_
         const Tilted* t_above = tilted.row_ptr(y);
         Tilted* t = tilted.row_ptr(y + 1);
         t[0] = w >= 1 ? t_above[1] : Tilted{};
-#if VIGIL_X86_AVX2
+#if VIGIL_SIMD_X86
         if constexpr (std::is_same_v<Src, std::uint8_t> && std::is_same_v<Tilted, std::int32_t>) {
             if (avx2) {
                 const Tilted* next = y + 2 <= src.height() ? tilted.row_ptr(y + 2) : t;

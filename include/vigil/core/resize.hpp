@@ -268,7 +268,7 @@ inline void resize_linear_exact_portable(image_view<const gray8> src, image_view
     exact_rows(ay, sh, dh, {{buffer.data(), buffer.data() + dw}}, horizontal, blend, copy_row);
 }
 
-#if VIGIL_X86_SSE2
+#if VIGIL_SIMD_X86
 
 /// The row kernels of one instruction set (see detail/resize_simd.hpp for what each computes).
 struct resize_kernels {
@@ -285,15 +285,11 @@ inline const resize_kernels& resize_kernels_sse2() {
     return k;
 }
 
-#if VIGIL_X86_AVX2
 inline const resize_kernels& resize_kernels_avx2() {
     static constexpr resize_kernels k{linear_hrow_avx2, linear_vrow_avx2, exact_hrow_avx2, exact_vrow_avx2,
                                       exact_copy_row_avx2};
     return k;
 }
-#else
-inline const resize_kernels& resize_kernels_avx2() { return resize_kernels_sse2(); }  // never picked
-#endif
 
 /// INTER_LINEAR with vector kernels; needs sw >= 2. The right border is folded into the pair
 /// form, s[sw - 1] * 2048 = s[sw - 2] * 0 + s[sw - 1] * 2048, so one kernel covers the row; the
@@ -374,7 +370,7 @@ inline const resize_kernels* pick_resize_kernels(resize_kernel kernel) {
             return &resize_kernels_avx2();
         case resize_kernel::automatic: break;
     }
-    return VIGIL_X86_AVX2 && cpu_has_avx2() ? &resize_kernels_avx2() : &resize_kernels_sse2();
+    return cpu_has_avx2() ? &resize_kernels_avx2() : &resize_kernels_sse2();
 }
 
 #else
@@ -385,13 +381,13 @@ inline const void* pick_resize_kernels(resize_kernel kernel) {
     return nullptr;
 }
 
-#endif  // VIGIL_X86_SSE2
+#endif  // VIGIL_SIMD_X86
 
 /// resize_linear with a chosen kernel set (tests run each; `automatic` is what resize_linear uses).
 inline void resize_linear(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel) {
     const auto* k = pick_resize_kernels(kernel);
     if (!prepare_resize(src, dst, "resize_linear")) return;
-#if VIGIL_X86_SSE2
+#if VIGIL_SIMD_X86
     if (k && src.width() >= 2) return resize_linear_vector(src, dst, *k);
 #endif
     (void)k;
@@ -402,7 +398,7 @@ inline void resize_linear(image_view<const gray8> src, image_view<gray8> dst, re
 inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel) {
     const auto* k = pick_resize_kernels(kernel);
     if (!prepare_resize(src, dst, "resize_linear_exact")) return;
-#if VIGIL_X86_SSE2
+#if VIGIL_SIMD_X86
     if (k && src.width() >= 2) return resize_linear_exact_vector(src, dst, *k);
 #endif
     (void)k;

@@ -458,17 +458,17 @@ inline bool finish_stumps(const program& p, const std::uint32_t* w, float vnf, s
     return true;
 }
 
-#if VIGIL_HAAR_AVX2
-VIGIL_AVX2 inline __m256i box_sum(const __m256i* g, int a, int b, int c, int d) noexcept {
+#if VIGIL_SIMD_X86
+[[VIGIL_TARGET_AVX2]] inline __m256i box_sum(const __m256i* g, int a, int b, int c, int d) noexcept {
     return _mm256_add_epi32(_mm256_sub_epi32(_mm256_sub_epi32(g[a], g[b]), g[c]), g[d]);
 }
 /// (v >= centre) ? value : 0, per lane.
-VIGIL_AVX2 inline __m256i code_bit(__m256i centre, __m256i v, int value) noexcept {
+[[VIGIL_TARGET_AVX2]] inline __m256i code_bit(__m256i centre, __m256i v, int value) noexcept {
     return _mm256_andnot_si256(_mm256_cmpgt_epi32(centre, v), _mm256_set1_epi32(value));
 }
 
 /// One stage over all eight lanes: the stage sums. `first` is the stage's first stump.
-VIGIL_AVX2 inline avx2::doubles stage_sums_avx2(const program& p, std::size_t si, const std::uint32_t* w, __m256 vnf,
+[[VIGIL_TARGET_AVX2]] inline avx2::doubles stage_sums_avx2(const program& p, std::size_t si, const std::uint32_t* w, __m256 vnf,
                                                 std::size_t& first, bool split) noexcept {
     using namespace avx2;
     constexpr int step = 1;  // consecutive entries: step-1 planes, or step-2 planes split by parity
@@ -508,7 +508,7 @@ VIGIL_AVX2 inline avx2::doubles stage_sums_avx2(const program& p, std::size_t si
 }
 
 /// scan() for stump cascades, eight positions per step (see detail/scan_avx2.hpp).
-VIGIL_AVX2 inline void scan_avx2(const program& p, const planes& buf, const level& l, int y0, int y1, raw_list& out) {
+[[VIGIL_TARGET_AVX2]] inline void scan_avx2(const program& p, const planes& buf, const level& l, int y0, int y1, raw_list& out) {
     using namespace avx2;
     const cascade& c = *p.source;
     const bool haar = c.kind == feature_kind::haar;
@@ -606,7 +606,7 @@ VIGIL_AVX2 inline void scan_avx2(const program& p, const planes& buf, const leve
 
 /// True when the SIMD scanner will run this level from parity-split planes.
 inline bool use_split(const program& p, const level& l, bool simd) {
-#if VIGIL_HAAR_AVX2
+#if VIGIL_SIMD_X86
     return simd && p.stumps && l.step == 2 && cpu_has_avx2();
 #else
     (void)p, (void)l, (void)simd;
@@ -616,7 +616,7 @@ inline bool use_split(const program& p, const level& l, bool simd) {
 
 /// The scanner for this cascade and CPU.
 inline void scan_rows(const program& p, const planes& buf, const level& l, int y0, int y1, raw_list& out, bool simd) {
-#if VIGIL_HAAR_AVX2
+#if VIGIL_SIMD_X86
     if (simd && p.stumps && cpu_has_avx2()) return scan_avx2(p, buf, l, y0, y1, out);
 #endif
     (void)simd;

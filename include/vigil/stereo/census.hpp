@@ -73,7 +73,7 @@ inline image<gray8> replicate_border(image_view<const gray8> src, int rx, int ry
     return out;
 }
 
-#if VIGIL_STEREO_SSE2
+#if VIGIL_SIMD_X86
 /// Census signatures of pixels [0, end) of one row (end a multiple of 16), 16 pixels at a time:
 /// per group of 8 window positions one byte per pixel is built from byte compares, then the 8
 /// bytes of each pixel are transposed into its 64-bit word. `positions[k]` points at the
@@ -167,7 +167,7 @@ public:
             for (int x = 0; x < w; ++x) reference_[static_cast<std::size_t>(x)] = centre[x];
         }
         int start = 0;
-#if VIGIL_STEREO_SSE2
+#if VIGIL_SIMD_X86
         if constexpr (stereo_simd) {
             positions_.clear();
             for (int j = 0; j <= 2 * ry; ++j)
@@ -242,7 +242,7 @@ template <bool Simd>
 inline void census_costs(std::uint64_t la, std::uint64_t ga, const std::uint64_t* rl, const std::uint64_t* rg,
                          std::uint8_t* out, int valid, census_comparison comparison, int bits) {
     int i = 0;
-#if VIGIL_STEREO_SSE2
+#if VIGIL_SIMD_X86
     if constexpr (Simd) {
         const __m128i vla = _mm_set1_epi64x(static_cast<long long>(la));
         const __m128i vga = _mm_set1_epi64x(static_cast<long long>(ga));

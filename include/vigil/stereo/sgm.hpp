@@ -102,7 +102,7 @@ struct sgm_layout {
 template <bool Simd, bool Accumulate>
 inline int sgm_step(const std::uint8_t* c, const std::int16_t* prev, int minprev, std::int16_t* out,
                     std::uint16_t* sum, int count, int p1, int p2) {
-#if VIGIL_STEREO_SSE2
+#if VIGIL_SIMD_X86
     if constexpr (Simd) {
         const __m128i zero = _mm_setzero_si128();
         const __m128i vp1 = _mm_set1_epi16(static_cast<short>(p1));
@@ -174,7 +174,7 @@ template <bool Simd>
 inline int first_minimum(const std::uint16_t* s, int count) {
     int i = 0, best = 0;
     unsigned best_value = 0xffffffffu;
-#if VIGIL_STEREO_SSE2
+#if VIGIL_SIMD_X86
     if constexpr (Simd) {
         if (count >= 8) {
             const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));

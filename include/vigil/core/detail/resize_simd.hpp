@@ -57,7 +57,7 @@ struct resize_columns {
     }
 };
 
-#if VIGIL_X86_SSE2
+#if VIGIL_SIMD_X86
 
 /// The two bytes s[o], s[o + 1] as one 16-bit lane (s[o] low), loaded without aliasing issues.
 inline int load_pair(const gray8* s, int o) {
@@ -171,13 +171,9 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
     }
 }
 
-
-#if VIGIL_X86_AVX2
-#define VIGIL_RESIZE_AVX2 gnu::target("avx2"), gnu::always_inline
-
 /// The eight pixel pairs of columns i..i+7 as 16-bit lanes: one load and one byte shuffle where
 /// the plan allows it, else gathered.
-[[VIGIL_RESIZE_AVX2]] inline __m128i pairs8_avx2(const gray8* s, const resize_columns& c, int i) {
+[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m128i pairs8_avx2(const gray8* s, const resize_columns& c, int i) {
     const int base = c.block_base[static_cast<std::size_t>(i / 8)];
     if (base >= 0)
         return _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + base)),
@@ -186,12 +182,12 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 }
 
 /// Sixteen pixel pairs, columns i..i+7 in the low 128-bit lane and i+8..i+15 in the high one.
-[[VIGIL_RESIZE_AVX2]] inline __m256i pairs16_avx2(const gray8* s, const resize_columns& c, int i) {
+[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m256i pairs16_avx2(const gray8* s, const resize_columns& c, int i) {
     return _mm256_inserti128_si256(_mm256_castsi128_si256(pairs8_avx2(s, c, i)), pairs8_avx2(s, c, i + 8), 1);
 }
 
 /// linear_hrow_sse2, sixteen columns per step.
-[[gnu::target("avx2")]] inline void linear_hrow_avx2(const gray8* s, const resize_columns& c,
+[[VIGIL_TARGET_AVX2]] inline void linear_hrow_avx2(const gray8* s, const resize_columns& c,
                                                      const std::int16_t* alpha, std::int16_t* out, int padded) {
     for (int i = 0; i < padded; i += 16) {
         const __m256i v = pairs16_avx2(s, c, i);
@@ -205,7 +201,7 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 }
 
 /// Stores the 32 bytes `v` at d[x..x+32) when x + 32 <= width, otherwise only d[x..width).
-[[VIGIL_RESIZE_AVX2]] inline void store_tail_avx2(gray8* d, int x, int width, __m256i v) {
+[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline void store_tail_avx2(gray8* d, int x, int width, __m256i v) {
     if (x + 32 <= width) {
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + x), v);
     } else {
@@ -216,13 +212,13 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 }
 
 /// The sixteen 16-bit lanes of a and of b as 32 bytes in order (packus works per 128-bit lane).
-[[VIGIL_RESIZE_AVX2]] inline __m256i pack_bytes_avx2(__m256i a, __m256i b) {
+[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m256i pack_bytes_avx2(__m256i a, __m256i b) {
     return _mm256_permute4x64_epi64(_mm256_packus_epi16(a, b), 0xD8);
 }
 
 /// linear_vrow_sse2, 32 columns per step (the buffers are padded to 16: the last step may read
 /// 16 entries past `padded`, so the callers allocate resize_block extra entries).
-[[gnu::target("avx2")]] inline void linear_vrow_avx2(const std::int16_t* h0, const std::int16_t* h1, int b0, int b1,
+[[VIGIL_TARGET_AVX2]] inline void linear_vrow_avx2(const std::int16_t* h0, const std::int16_t* h1, int b0, int b1,
                                                      gray8* d, int width) {
     const __m256i w0 = _mm256_set1_epi16(static_cast<std::int16_t>(b0));
     const __m256i w1 = _mm256_set1_epi16(static_cast<std::int16_t>(b1));
@@ -241,7 +237,7 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 }
 
 /// exact_hrow_sse2, sixteen columns per step.
-[[gnu::target("avx2")]] inline void exact_hrow_avx2(const gray8* s, const resize_columns& c,
+[[VIGIL_TARGET_AVX2]] inline void exact_hrow_avx2(const gray8* s, const resize_columns& c,
                                                     const std::uint16_t* w0, const std::uint16_t* w1,
                                                     std::uint16_t* out, int padded) {
     const __m256i low = _mm256_set1_epi16(0xff);
@@ -256,7 +252,7 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 }
 
 /// exact_v8_sse2 for sixteen lanes (the result's order within each 128-bit lane is kept).
-[[VIGIL_RESIZE_AVX2]] inline __m256i exact_v16_avx2(__m256i h0, __m256i h1, __m256i w, __m256i bias) {
+[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m256i exact_v16_avx2(__m256i h0, __m256i h1, __m256i w, __m256i bias) {
     const __m256i flip = _mm256_set1_epi16(static_cast<std::int16_t>(0x8000));
     h0 = _mm256_xor_si256(h0, flip);
     h1 = _mm256_xor_si256(h1, flip);
@@ -268,7 +264,7 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 }
 
 /// exact_vrow_sse2, 32 columns per step (reads up to 16 entries past `padded`, see linear_vrow_avx2).
-[[gnu::target("avx2")]] inline void exact_vrow_avx2(const std::uint16_t* h0, const std::uint16_t* h1, int w0, int w1,
+[[VIGIL_TARGET_AVX2]] inline void exact_vrow_avx2(const std::uint16_t* h0, const std::uint16_t* h1, int w0, int w1,
                                                     gray8* d, int width) {
     const __m256i w = _mm256_set1_epi32(w0 | (w1 << 16));
     const __m256i bias = _mm256_set1_epi32(32768 * (w0 + w1) + 32768);
@@ -282,7 +278,7 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
 }
 
 /// exact_copy_row_sse2, 32 columns per step (reads up to 16 entries past `padded`).
-[[gnu::target("avx2")]] inline void exact_copy_row_avx2(const std::uint16_t* h, gray8* d, int width) {
+[[VIGIL_TARGET_AVX2]] inline void exact_copy_row_avx2(const std::uint16_t* h, gray8* d, int width) {
     const __m256i half = _mm256_set1_epi16(128);
     for (int x = 0; x < width; x += 32) {
         const auto* p = reinterpret_cast<const __m256i*>(h + x);
@@ -292,9 +288,7 @@ inline void exact_copy_row_sse2(const std::uint16_t* h, gray8* d, int width) {
     }
 }
 
-#undef VIGIL_RESIZE_AVX2
-#endif  // VIGIL_X86_AVX2
 
-#endif  // VIGIL_X86_SSE2
+#endif  // VIGIL_SIMD_X86
 
 }  // namespace vigil::inline VIGIL_ABI::detail

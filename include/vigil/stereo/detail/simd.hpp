@@ -1,23 +1,19 @@
-// Internal: the SIMD switch of the stereo kernels. x86-64 always has SSE2, so the 128-bit kernels
-// need no compiler flags; every kernel also has a plain C++ twin (template argument Simd = false),
-// which the tests compare with the SIMD one value for value.
+// Internal: the SIMD helpers of the stereo kernels. They are SSE2 (128-bit) kernels, compiled
+// where vigil's one switch VIGIL_SIMD_X86 (vigil/core/detail/simd.hpp) says the x86 kernels are:
+// SSE2 is in the x86-64 baseline, so they need no target attribute and no CPU query. Every kernel
+// also has a plain C++ twin (template argument Simd = false), which the tests compare with the
+// SIMD one value for value.
 #pragma once
 
 #include <cstdint>
 
 #include "vigil/core/config.hpp"
-
-#if defined(__SSE2__) && !defined(VIGIL_NO_SIMD)
-#include <emmintrin.h>
-#define VIGIL_STEREO_SSE2 1
-#else
-#define VIGIL_STEREO_SSE2 0
-#endif
+#include "vigil/core/detail/simd.hpp"
 
 namespace vigil::inline VIGIL_ABI::detail {
 
 /// True when the SSE2 kernels are compiled in.
-inline constexpr bool stereo_simd = VIGIL_STEREO_SSE2 != 0;
+inline constexpr bool stereo_simd = VIGIL_SIMD_X86 != 0;
 
 /// Number of set bits, without relying on a POPCNT instruction (the x86-64 baseline has none).
 [[nodiscard]] constexpr int popcount64(std::uint64_t v) noexcept {
@@ -27,7 +23,7 @@ inline constexpr bool stereo_simd = VIGIL_STEREO_SSE2 != 0;
     return static_cast<int>((v * 0x0101010101010101ULL) >> 56);
 }
 
-#if VIGIL_STEREO_SSE2
+#if VIGIL_SIMD_X86
 /// Population count of each 64-bit lane, in the low 16 bits of that lane (SWAR + psadbw).
 inline __m128i popcount_epi64(__m128i v) noexcept {
     const __m128i m1 = _mm_set1_epi8(0x55), m2 = _mm_set1_epi8(0x33), m4 = _mm_set1_epi8(0x0f);
