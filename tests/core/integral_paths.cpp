@@ -1,6 +1,7 @@
 // The SIMD kernels of vigil/core/integral.hpp (AVX2, AVX-512) against the definitions summed
 // pixel by pixel, against the portable loops and, where OpenCV is installed, against
-// cv::integral: every path must give the same values, for every width, alignment and value range.
+// cv::integral: every path must give the same values, for every width, alignment and value range,
+// with int32/double accumulators and with the uint32 (mod 2^32) ones of the cascade detector.
 #include <catch2/catch.hpp>
 
 #include <cstdint>
@@ -122,6 +123,47 @@ TEST_CASE("integral paths: all-255 rows of the widest width the int32 row prefix
     }
 }
 
+TEST_CASE("integral paths: uint32 sums count mod 2^32, every path, all widths and offsets") {
+    // The planes of vigil::detect: OpenCV's cascade detector keeps its squared integral in CV_32S
+    // and lets it wrap; window differences taken mod 2^32 stay exact. Truth: int64 brute force.
+    const auto big = random_image(50, 9, 9, 200, 255);
+    for (int w = 1; w <= 40; ++w)
+        for (int offset : {0, 3}) {
+            const auto img = sub(big.cview(), {offset, 1, w, 7});
+            for (simd_path p : paths()) {
+                image<std::uint32_t> sum(w + 1, 8), sum_only(w + 1, 8), sq(w + 1, 8), tilted(w + 1, 8);
+                detail::integral_sum_sqsum(img, sum.view(), sq.view(), p);
+                detail::integral_sum(img, sum_only.view(), p);
+                detail::tilted_integral(img, tilted.view(), p);
+                long bad = 0;
+                for (int Y = 0; Y <= 7; ++Y)
+                    for (int X = 0; X <= w; ++X) {
+                        std::int64_t s = 0, q = 0, t = 0;
+                        for (int y = 0; y < Y; ++y)
+                            for (int x = 0; x < w; ++x) {
+                                if (x < X) s += img(x, y), q += img(x, y) * img(x, y);
+                                if (std::abs(x - X + 1) <= Y - 1 - y) t += img(x, y);
+                            }
+                        bad += sum(X, Y) != std::uint32_t(s) || sum_only(X, Y) != std::uint32_t(s) ||
+                               sq(X, Y) != std::uint32_t(q) || tilted(X, Y) != std::uint32_t(t);
+                    }
+                INFO(name(p) << " width " << w << " offset " << offset);
+                REQUIRE(bad == 0);
+            }
+        }
+    // 300 x 300 pixels of 255: the squared sum passes 2^32 (90000 * 65025 = 5.85e9) and wraps,
+    // no error; a 200 x 200 window's squared sum (2.6e9 < 2^32), taken mod 2^32, is still exact.
+    const image<gray8> white(300, 300, 255);
+    for (simd_path p : paths()) {
+        image<std::uint32_t> sum(301, 301), sq(301, 301);
+        detail::integral_sum_sqsum(white.cview(), sum.view(), sq.view(), p);
+        INFO(name(p));
+        CHECK(sq(300, 300) == std::uint32_t(std::int64_t{65025} * 90000 % (std::int64_t{1} << 32)));
+        CHECK(rect_sum(sq.cview(), {100, 100, 200, 200}) == std::uint32_t{65025} * 40000);
+        CHECK(sum(300, 300) == 255u * 90000);
+    }
+}
+
 #if VIGIL_HAVE_OPENCV
 TEST_CASE("integral paths: identical to cv::integral on real images") {
 #ifdef NDEBUG
@@ -134,8 +176,9 @@ TEST_CASE("integral paths: identical to cv::integral on real images") {
         if (!path) continue;
         const cv::Mat grey = cv::imread(path->string(), cv::IMREAD_GRAYSCALE);
         REQUIRE(!grey.empty());
-        cv::Mat cs, cq, ct;
+        cv::Mat cs, cq, ct, cq32;
         cv::integral(grey, cs, cq, ct, CV_32S, CV_64F);
+        cv::integral(grey, cs, cq32, CV_32S, CV_32S);  // the cascade detector's planes (its squares wrap)
         const image_view<const gray8> v(grey.ptr<gray8>(), grey.cols, grey.rows, std::ptrdiff_t(grey.step));
         for (simd_path p : paths()) {
             image<std::int32_t> s(grey.cols + 1, grey.rows + 1), s_only(grey.cols + 1, grey.rows + 1);
@@ -144,11 +187,17 @@ TEST_CASE("integral paths: identical to cv::integral on real images") {
             detail::integral_sum_sqsum(v, s.view(), q.view(), p);
             detail::integral_sum(v, s_only.view(), p);
             detail::tilted_integral(v, t.view(), p);
+            image<std::uint32_t> s32(grey.cols + 1, grey.rows + 1), q32(grey.cols + 1, grey.rows + 1);
+            image<std::uint32_t> t32(grey.cols + 1, grey.rows + 1);
+            detail::integral_sum_sqsum(v, s32.view(), q32.view(), p);
+            detail::tilted_integral(v, t32.view(), p);
             long bad = 0;
             for (int y = 0; y <= grey.rows; ++y)
                 for (int x = 0; x <= grey.cols; ++x)
                     bad += s(x, y) != cs.at<int>(y, x) || s_only(x, y) != cs.at<int>(y, x) ||
-                           q(x, y) != cq.at<double>(y, x) || t(x, y) != ct.at<int>(y, x);
+                           q(x, y) != cq.at<double>(y, x) || t(x, y) != ct.at<int>(y, x) ||
+                           s32(x, y) != std::uint32_t(cs.at<int>(y, x)) || q32(x, y) != std::uint32_t(cq32.at<int>(y, x)) ||
+                           t32(x, y) != std::uint32_t(ct.at<int>(y, x));
             INFO(file << " " << name(p));
             CHECK(bad == 0);
         }

@@ -30,6 +30,10 @@ namespace vigil::inline VIGIL_ABI {
 // squared sum only 33,025 pixels; int64 and double hold any image that fits in memory (double is
 // exact while the sum stays below 2^53). Larger images are rejected with vigil::error before any
 // work is done. float accumulators round as cv::integral's CV_32F output does (exact below 2^24).
+// Unsigned integer accumulators count modulo 2^N, as C++ unsigned arithmetic does, so no size is
+// rejected: a rectangle sum taken from them (rect_sum, also mod 2^N) is exact whenever the
+// rectangle's true sum is below 2^N. cv::CascadeClassifier relies on that with its CV_32S squared
+// integral, and vigil::detect uses uint32 planes for it.
 
 namespace detail {
 
@@ -39,10 +43,11 @@ constexpr double largest_value() noexcept {
     else return 0.0;  // floating sources are not bounded: no overflow check is possible or needed
 }
 
-/// Throws unless `count` pixels of at most `per_pixel` each fit in Acc without overflow.
+/// Throws unless `count` pixels of at most `per_pixel` each fit in Acc without overflow (signed
+/// integer accumulators; unsigned ones count mod 2^N, floating ones cannot overflow).
 template <class Acc>
 void require_capacity(double per_pixel, int width, int height, const char* what) {
-    if constexpr (std::is_integral_v<Acc>) {
+    if constexpr (std::is_integral_v<Acc> && std::is_signed_v<Acc>) {
         const double total = per_pixel * static_cast<double>(width) * static_cast<double>(height);
         if (total > static_cast<double>(std::numeric_limits<Acc>::max()))
             fail(std::string("integral: the ") + what + " of a " + std::to_string(width) + "x" +
@@ -84,44 +89,53 @@ void start_integrals(const image_view<const Src>& src, const integral_output<Out
     (zero_row(outputs.view, 0), ...);
 }
 
+/// The 32-bit sums the vector kernels write: OpenCV's int32, or uint32 (mod 2^32).
+template <class T>
+inline constexpr bool is_32bit_sum = std::is_same_v<T, std::int32_t> || std::is_same_v<T, std::uint32_t>;
+
+/// Where the vector kernels keep a row's running sum of squares: int32 for a double squared sum
+/// (exact while the row is at most integral_avx2_max_width pixels wide), uint32 for a uint32 one.
+template <class SqSum>
+using row_squares = std::conditional_t<std::is_same_v<SqSum, double>, std::int32_t, std::uint32_t>;
+
 /// Columns [x, end) of a row of the 8-bit row kernels, one at a time, continuing the row totals
 /// `run` (and `run_sq`): the kernels' scalar head and tail.
-template <bool Squares>
-inline void integral_row_u8_scalar(const std::uint8_t* s, int x, int end, const std::int32_t* above, std::int32_t* out,
-                                   const double* above_sq, double* out_sq, std::int32_t& run,
-                                   std::int32_t& run_sq) noexcept {
+template <bool Squares, class Sum, class SqSum>
+inline void integral_row_u8_scalar(const std::uint8_t* s, int x, int end, const Sum* above, Sum* out,
+                                   const SqSum* above_sq, SqSum* out_sq, Sum& run,
+                                   row_squares<SqSum>& run_sq) noexcept {
     for (; x < end; ++x) {
         const std::int32_t v = s[x];
-        run += v;
+        run += static_cast<Sum>(v);
         out[x + 1] = above[x + 1] + run;
         if constexpr (Squares) {
-            run_sq += v * v;
-            out_sq[x + 1] = above_sq[x + 1] + static_cast<double>(run_sq);
+            run_sq += static_cast<row_squares<SqSum>>(v * v);
+            out_sq[x + 1] = above_sq[x + 1] + static_cast<SqSum>(run_sq);
         }
     }
 }
 
-// AVX2 row kernel for the common case 8-bit source, int32 sum and (optionally) double squared
-// sum. Writes out[1..w] = above[1..w] + the row's inclusive prefix sum, and likewise for the
-// squares. Same values as the portable loops: every partial sum is an exact integer (the row's
-// squared prefix is kept in int32, so the caller guarantees w * 255^2 < 2^31, w <= 33025).
+// AVX2 row kernel for the common case 8-bit source, 32-bit sum and (optionally) double or uint32
+// squared sum. Writes out[1..w] = above[1..w] + the row's inclusive prefix sum, and likewise for
+// the squares. Same values as the portable loops: every partial sum is an exact integer (for a
+// double squared sum the row's squared prefix is kept in int32, so the caller guarantees
+// w * 255^2 < 2^31, w <= 33025; uint32 sums are mod 2^32 in both).
 // Per 16 pixels: the 16-bit prefix inside each 128-bit lane by three shift-adds, the low lane's
 // total added to the high lane, then widened to int32, offset by the running row total (kept
 // off the critical path: the carry chain is one add per 16 pixels).
 #if VIGIL_SIMD_X86
-template <bool Squares>
-[[VIGIL_TARGET_AVX2_PREFETCHW]] inline void integral_row_u8_avx2(const std::uint8_t* s, int w,
-                                                                    const std::int32_t* above, std::int32_t* out,
-                                                                    const double* above_sq, double* out_sq,
-                                                                    const std::int32_t* next,
-                                                                    const double* next_sq) noexcept {
+template <bool Squares, class Sum, class SqSum>
+[[VIGIL_TARGET_AVX2_PREFETCHW]] inline void integral_row_u8_avx2(const std::uint8_t* s, int w, const Sum* above, Sum* out,
+                                                                 const SqSum* above_sq, SqSum* out_sq, const Sum* next,
+                                                                 const SqSum* next_sq) noexcept {
     const __m256i seven = _mm256_set1_epi32(7);
     // A scalar head up to the first 32-byte aligned output, so that the vector stores do not
     // straddle cache lines (rows of vigil::image are 64-byte aligned: both outputs align).
-    std::int32_t run = 0, run_sq = 0;
+    Sum run = 0;
+    row_squares<SqSum> run_sq = 0;
     int x = std::min(w, static_cast<int>(((32 - (reinterpret_cast<std::uintptr_t>(out + 1) & 31)) & 31) / 4));
     integral_row_u8_scalar<Squares>(s, 0, x, above, out, above_sq, out_sq, run, run_sq);
-    __m256i carry = _mm256_set1_epi32(run), carry_sq = _mm256_set1_epi32(run_sq);
+    __m256i carry = _mm256_set1_epi32(static_cast<int>(run)), carry_sq = _mm256_set1_epi32(static_cast<int>(run_sq));
 #pragma GCC unroll 4
     for (; x + 16 <= w; x += 16) {
         // Prefetch for writing the same columns of the next output row: the stores then find
@@ -137,8 +151,8 @@ template <bool Squares>
         const __m256i lo = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(p));
         const __m256i hi = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(p, 1));
         const __m256i total = _mm256_permutevar8x32_epi32(hi, seven);
-        std::int32_t* o = out + 1 + x;
-        const std::int32_t* a = above + 1 + x;
+        Sum* o = out + 1 + x;
+        const Sum* a = above + 1 + x;
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(o),
                             _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(a)),
                                              _mm256_add_epi32(lo, carry)));
@@ -162,20 +176,26 @@ template <bool Squares>
             q0 = _mm256_add_epi32(q0, carry_sq);
             q1 = _mm256_add_epi32(q1, carry_sq);
             carry_sq = _mm256_add_epi32(carry_sq, total_sq);
-            double* os = out_sq + 1 + x;
-            const double* as = above_sq + 1 + x;
-            const __m256d d0 = _mm256_cvtepi32_pd(_mm256_castsi256_si128(q0));
-            const __m256d d1 = _mm256_cvtepi32_pd(_mm256_extracti128_si256(q0, 1));
-            const __m256d d2 = _mm256_cvtepi32_pd(_mm256_castsi256_si128(q1));
-            const __m256d d3 = _mm256_cvtepi32_pd(_mm256_extracti128_si256(q1, 1));
-            _mm256_storeu_pd(os, _mm256_add_pd(_mm256_loadu_pd(as), d0));
-            _mm256_storeu_pd(os + 4, _mm256_add_pd(_mm256_loadu_pd(as + 4), d1));
-            _mm256_storeu_pd(os + 8, _mm256_add_pd(_mm256_loadu_pd(as + 8), d2));
-            _mm256_storeu_pd(os + 12, _mm256_add_pd(_mm256_loadu_pd(as + 12), d3));
+            SqSum* os = out_sq + 1 + x;
+            const SqSum* as = above_sq + 1 + x;
+            if constexpr (std::is_same_v<SqSum, double>) {
+                const __m256d d0 = _mm256_cvtepi32_pd(_mm256_castsi256_si128(q0));
+                const __m256d d1 = _mm256_cvtepi32_pd(_mm256_extracti128_si256(q0, 1));
+                const __m256d d2 = _mm256_cvtepi32_pd(_mm256_castsi256_si128(q1));
+                const __m256d d3 = _mm256_cvtepi32_pd(_mm256_extracti128_si256(q1, 1));
+                _mm256_storeu_pd(os, _mm256_add_pd(_mm256_loadu_pd(as), d0));
+                _mm256_storeu_pd(os + 4, _mm256_add_pd(_mm256_loadu_pd(as + 4), d1));
+                _mm256_storeu_pd(os + 8, _mm256_add_pd(_mm256_loadu_pd(as + 8), d2));
+                _mm256_storeu_pd(os + 12, _mm256_add_pd(_mm256_loadu_pd(as + 12), d3));
+            } else {
+                const auto* va = reinterpret_cast<const __m256i*>(as);
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(os), _mm256_add_epi32(_mm256_loadu_si256(va), q0));
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(os + 8), _mm256_add_epi32(_mm256_loadu_si256(va + 1), q1));
+            }
         }
     }
-    run = _mm256_cvtsi256_si32(carry);
-    run_sq = _mm256_cvtsi256_si32(carry_sq);
+    run = static_cast<Sum>(_mm256_cvtsi256_si32(carry));
+    run_sq = static_cast<row_squares<SqSum>>(_mm256_cvtsi256_si32(carry_sq));
     integral_row_u8_scalar<Squares>(s, x, w, above, out, above_sq, out_sq, run, run_sq);
 }
 
@@ -185,10 +205,10 @@ template <bool Squares>
 // and the last block is masked too: no scalar loops.
 // The maskz forms with a full mask stand in for the plain ones: GCC 12's plain forms warn about
 // an uninitialised operand inside its own headers (GCC bug 105593).
-template <bool Squares>
+template <bool Squares, class Sum, class SqSum>
 [[VIGIL_TARGET_AVX512_PREFETCHW, gnu::always_inline]] inline void integral_block_avx512(
-    const std::uint8_t* s, const std::int32_t* above, std::int32_t* out, const double* above_sq, double* out_sq,
-    __mmask16 valid, __m512i& carry, __m512i& carry_sq) noexcept {
+    const std::uint8_t* s, const Sum* above, Sum* out, const SqSum* above_sq, SqSum* out_sq, __mmask16 valid,
+    __m512i& carry, __m512i& carry_sq) noexcept {
     const __mmask16 all = 0xFFFF;
     const __mmask8 all8 = 0xFF;
     const __m512i last = _mm512_set1_epi32(15);
@@ -216,34 +236,38 @@ template <bool Squares>
     if constexpr (Squares) {
         const __m512i q = _mm512_add_epi32(_mm512_maskz_srli_epi32(all, p, 12), carry_sq);
         carry_sq = _mm512_add_epi32(carry_sq, _mm512_maskz_srli_epi32(all, total, 12));
-        const auto lo = static_cast<__mmask8>(valid & 0xFF), hi = static_cast<__mmask8>(valid >> 8);
-        const __m512d d0 = _mm512_maskz_cvtepi32_pd(all8, _mm512_maskz_extracti64x4_epi64(all8, q, 0));
-        const __m512d d1 = _mm512_maskz_cvtepi32_pd(all8, _mm512_maskz_extracti64x4_epi64(all8, q, 1));
-        _mm512_mask_storeu_pd(out_sq, lo, _mm512_add_pd(_mm512_maskz_loadu_pd(lo, above_sq), d0));
-        _mm512_mask_storeu_pd(out_sq + 8, hi, _mm512_add_pd(_mm512_maskz_loadu_pd(hi, above_sq + 8), d1));
+        if constexpr (std::is_same_v<SqSum, double>) {
+            const auto lo = static_cast<__mmask8>(valid & 0xFF), hi = static_cast<__mmask8>(valid >> 8);
+            const __m512d d0 = _mm512_maskz_cvtepi32_pd(all8, _mm512_maskz_extracti64x4_epi64(all8, q, 0));
+            const __m512d d1 = _mm512_maskz_cvtepi32_pd(all8, _mm512_maskz_extracti64x4_epi64(all8, q, 1));
+            _mm512_mask_storeu_pd(out_sq, lo, _mm512_add_pd(_mm512_maskz_loadu_pd(lo, above_sq), d0));
+            _mm512_mask_storeu_pd(out_sq + 8, hi, _mm512_add_pd(_mm512_maskz_loadu_pd(hi, above_sq + 8), d1));
+        } else {
+            _mm512_mask_storeu_epi32(out_sq, valid, _mm512_add_epi32(_mm512_maskz_loadu_epi32(valid, above_sq), q));
+        }
     }
 }
 
-template <bool Squares>
-[[VIGIL_TARGET_AVX512_PREFETCHW]] inline void integral_row_u8_avx512(
-    const std::uint8_t* s, int w, const std::int32_t* above, std::int32_t* out, const double* above_sq,
-    double* out_sq, const std::int32_t* next, const double* next_sq) noexcept {
+template <bool Squares, class Sum, class SqSum>
+[[VIGIL_TARGET_AVX512_PREFETCHW]] inline void integral_row_u8_avx512(const std::uint8_t* s, int w, const Sum* above,
+                                                                     Sum* out, const SqSum* above_sq, SqSum* out_sq,
+                                                                     const Sum* next, const SqSum* next_sq) noexcept {
     __m512i carry = _mm512_setzero_si512(), carry_sq = _mm512_setzero_si512();
     // Outputs start at index 1; the first block ends where out + 1 + x is 64-byte aligned (rows
     // of vigil::image are 64-byte aligned, so both outputs align there).
     int x = std::min(w, static_cast<int>(((64 - (reinterpret_cast<std::uintptr_t>(out + 1) & 63)) & 63) / 4));
     if (x > 0)
-        integral_block_avx512<Squares>(s, above + 1, out + 1, Squares ? above_sq + 1 : nullptr, Squares ? out_sq + 1 : nullptr,
+        integral_block_avx512<Squares, Sum, SqSum>(s, above + 1, out + 1, Squares ? above_sq + 1 : nullptr, Squares ? out_sq + 1 : nullptr,
                                        static_cast<__mmask16>((1u << x) - 1), carry, carry_sq);
 #pragma GCC unroll 4
     for (; x + 16 <= w; x += 16) {
         __builtin_prefetch(next + 1 + x, 1, 3);  // the next output row, as in the AVX2 kernel
         if constexpr (Squares) __builtin_prefetch(next_sq + 1 + x, 1, 3), __builtin_prefetch(next_sq + 9 + x, 1, 3);
-        integral_block_avx512<Squares>(s + x, above + 1 + x, out + 1 + x, Squares ? above_sq + 1 + x : nullptr,
+        integral_block_avx512<Squares, Sum, SqSum>(s + x, above + 1 + x, out + 1 + x, Squares ? above_sq + 1 + x : nullptr,
                                        Squares ? out_sq + 1 + x : nullptr, 0xFFFF, carry, carry_sq);
     }
     if (x < w)
-        integral_block_avx512<Squares>(s + x, above + 1 + x, out + 1 + x, Squares ? above_sq + 1 + x : nullptr,
+        integral_block_avx512<Squares, Sum, SqSum>(s + x, above + 1 + x, out + 1 + x, Squares ? above_sq + 1 + x : nullptr,
                                        Squares ? out_sq + 1 + x : nullptr,
                                        static_cast<__mmask16>((1u << (w - x)) - 1), carry, carry_sq);
 }
@@ -261,7 +285,7 @@ void integral_sum(image_view<const Src> src, image_view<Sum> sum, simd_path path
     start_integrals(src, integral_output<Sum>{sum, largest_value<Src>(), "sum"});
     const int w = src.width();
 #if VIGIL_SIMD_X86
-    if constexpr (std::is_same_v<Src, std::uint8_t> && std::is_same_v<Sum, std::int32_t>) {
+    if constexpr (std::is_same_v<Src, std::uint8_t> && is_32bit_sum<Sum>) {
         const bool avx512 = use_avx512(path);
         if (avx512 || use_avx2(path)) {
             for (int y = 0; y < src.height(); ++y) {
@@ -269,9 +293,11 @@ void integral_sum(image_view<const Src> src, image_view<Sum> sum, simd_path path
                 const Sum* next = y + 2 <= src.height() ? sum.row_ptr(y + 2) : out;  // prefetch target
                 out[0] = 0;
                 if (avx512)
-                    integral_row_u8_avx512<false>(src.row_ptr(y), w, sum.row_ptr(y), out, nullptr, nullptr, next, nullptr);
+                    integral_row_u8_avx512<false, Sum, double>(src.row_ptr(y), w, sum.row_ptr(y), out, nullptr, nullptr, next,
+                                                               nullptr);
                 else
-                    integral_row_u8_avx2<false>(src.row_ptr(y), w, sum.row_ptr(y), out, nullptr, nullptr, next, nullptr);
+                    integral_row_u8_avx2<false, Sum, double>(src.row_ptr(y), w, sum.row_ptr(y), out, nullptr, nullptr, next,
+                                                             nullptr);
             }
             return;
         }
@@ -308,10 +334,12 @@ void integral_sum_sqsum(image_view<const Src> src, image_view<Sum> sum, image_vi
     start_integrals(src, integral_output<Sum>{sum, top, "sum"}, integral_output<SqSum>{sqsum, top * top, "squared sum"});
     const int w = src.width();
 #if VIGIL_SIMD_X86
-    if constexpr (std::is_same_v<Src, std::uint8_t> && std::is_same_v<Sum, std::int32_t> &&
-                  std::is_same_v<SqSum, double>) {
-        const bool avx512 = w <= integral_avx2_max_width && use_avx512(path);
-        if (avx512 || (w <= integral_avx2_max_width && use_avx2(path))) {
+    if constexpr (std::is_same_v<Src, std::uint8_t> && is_32bit_sum<Sum> &&
+                  (std::is_same_v<SqSum, double> || std::is_same_v<SqSum, std::uint32_t>)) {
+        // A double squared sum needs the row's squared prefix exact in int32; a uint32 one is mod 2^32.
+        const bool fits = !std::is_same_v<SqSum, double> || w <= integral_avx2_max_width;
+        const bool avx512 = fits && use_avx512(path);
+        if (avx512 || (fits && use_avx2(path))) {
             for (int y = 0; y < src.height(); ++y) {
                 Sum* out = sum.row_ptr(y + 1);
                 SqSum* out_sq = sqsum.row_ptr(y + 1);
@@ -321,10 +349,10 @@ void integral_sum_sqsum(image_view<const Src> src, image_view<Sum> sum, image_vi
                 out[0] = 0;
                 out_sq[0] = 0;
                 if (avx512)
-                    integral_row_u8_avx512<true>(src.row_ptr(y), w, sum.row_ptr(y), out, sqsum.row_ptr(y), out_sq,
+                    integral_row_u8_avx512<true, Sum, SqSum>(src.row_ptr(y), w, sum.row_ptr(y), out, sqsum.row_ptr(y), out_sq,
                                                  next, next_sq);
                 else
-                    integral_row_u8_avx2<true>(src.row_ptr(y), w, sum.row_ptr(y), out, sqsum.row_ptr(y), out_sq, next,
+                    integral_row_u8_avx2<true, Sum, SqSum>(src.row_ptr(y), w, sum.row_ptr(y), out, sqsum.row_ptr(y), out_sq, next,
                                                next_sq);
             }
             return;
@@ -373,18 +401,17 @@ namespace detail {
 [[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m256i avx2_widen8(const std::uint8_t* p) noexcept {
     return _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
 }
-[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m256i avx2_load8(const std::int32_t* p) noexcept {
+template <class T>
+[[VIGIL_TARGET_AVX2, gnu::always_inline]] inline __m256i avx2_load8(const T* p) noexcept {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
 }
 
-/// One row of the tilted recurrence below for 8-bit sources and int32 sums, 8 columns at a time
+/// One row of the tilted recurrence below for 8-bit sources and 32-bit sums, 8 columns at a time
 /// (the same additions in the same order as the portable loop: identical values).
-template <bool HasAbove>
+template <bool HasAbove, class T>
 [[VIGIL_TARGET_AVX2_PREFETCHW]] inline void tilted_row_u8_avx2(const std::uint8_t* s, const std::uint8_t* s_above,
-                                                                  const std::int32_t* t_above, std::int32_t* t,
-                                                                  const std::int32_t* q_prev,
-                                                                  const std::int32_t* q_prev2, std::int32_t* q_now,
-                                                                  int w, const std::int32_t* next) noexcept {
+                                                               const T* t_above, T* t, const T* q_prev, const T* q_prev2,
+                                                               T* q_now, int w, const T* next) noexcept {
     int x = 1;
     for (; x + 8 <= w; x += 8) {  // columns x .. x+7 < w: all have the Q terms
         __builtin_prefetch(next + x, 1, 3);  // the next output row (see integral_row_u8_avx2)
@@ -394,15 +421,15 @@ template <bool HasAbove>
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(t + x), v);
     }
     for (; x <= w; ++x) {
-        std::int32_t v = t_above[x - 1] + s[x - 1];
-        if constexpr (HasAbove) v += s_above[x - 1];
+        T v = t_above[x - 1] + static_cast<T>(s[x - 1]);
+        if constexpr (HasAbove) v += static_cast<T>(s_above[x - 1]);
         if (x < w) v += q_prev[x + 1] + q_prev2[x + 1];
         t[x] = v;
     }
     x = 0;
     for (; x + 8 <= w; x += 8)
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(q_now + x + 1), _mm256_add_epi32(avx2_widen8(s + x), avx2_load8(q_prev + x + 2)));
-    for (; x < w; ++x) q_now[x + 1] = s[x] + q_prev[x + 2];
+    for (; x < w; ++x) q_now[x + 1] = static_cast<T>(s[x]) + q_prev[x + 2];
 }
 #endif
 
@@ -421,7 +448,7 @@ void tilted_integral(image_view<const Src> src, image_view<Tilted> tilted, simd_
         Tilted* t = tilted.row_ptr(y + 1);
         t[0] = w >= 1 ? t_above[1] : Tilted{};
 #if VIGIL_SIMD_X86
-        if constexpr (std::is_same_v<Src, std::uint8_t> && std::is_same_v<Tilted, std::int32_t>) {
+        if constexpr (std::is_same_v<Src, std::uint8_t> && is_32bit_sum<Tilted>) {
             if (avx2) {
                 const Tilted* next = y + 2 <= src.height() ? tilted.row_ptr(y + 2) : t;
                 if (s_above)
