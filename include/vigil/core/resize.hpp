@@ -198,8 +198,9 @@ inline exact_axis make_exact_axis(int source, int target) {
     a.last = target;
     const double scale = 1.0 / (static_cast<double>(target) / source);
     for (int d = 0; d < target; ++d) {
-        const double product = scale * (static_cast<double>(d) + 0.5);  // two roundings, as
-        const double position = product - 0.5;                           // softdouble does
+        // Two roundings, as softdouble does (unfused: no FMA may merge them, see detail/simd.hpp).
+        const double product = unfused(scale * (static_cast<double>(d) + 0.5));
+        const double position = product - 0.5;
         const int cell = static_cast<int>(std::floor(position));
         if (cell >= 0 && source > 1) {
             if (cell < source - 1) {
