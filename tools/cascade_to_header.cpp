@@ -1,10 +1,11 @@
 // cascade_to_header: converts an OpenCV cascade XML (new or old format) into a C++ header of
-// constexpr tables, so that an embedded program compiles the cascade in and needs no XML parser at
-// run time. Floats are written as hexadecimal literals: the compiled-in cascade is bit-identical
-// to the loaded one (and detects exactly what it detects).
+// constexpr tables and a constexpr vigil::cascade_view over them, so that an embedded program
+// compiles the cascade in: no XML parser, no heap, the tables in ROM. Floats are written as
+// hexadecimal literals: the compiled-in cascade is bit-identical to the loaded one (and detects
+// exactly what it detects).
 //
 //   cascade_to_header <cascade.xml> <output.hpp> <name>
-//   then: #include "output.hpp"   vigil::cascade c = vigil_cascades::<name>::make();
+//   then: #include "output.hpp"   vigil::detect(vigil_cascades::<name>::view, image, params);
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -91,9 +92,12 @@ int main(int argc, char** argv) {
     table(out, "vigil::lbp_feature", "lbp_features", c.lbp_features, [](std::ostream& o, const vigil::lbp_feature& f) {
         o << "{{" << f.block.x << ", " << f.block.y << ", " << f.block.width << ", " << f.block.height << "}}";
     });
-    out << "/// The cascade as a vigil::cascade value (copies the tables; no parsing).\n"
-        << "inline vigil::cascade make() {\n"
-        << "    return vigil::cascade_from_tables(kind, window, categories, stages, trees, nodes, leaves, subsets, haar_features,\n"
-        << "                                      lbp_features);\n}\n\n}  // namespace vigil_cascades::" << name << "\n";
+    out << "/// The cascade: a view of the tables above, built by the compiler (no code runs, no heap; the\n"
+        << "/// tables can live in ROM). detect(view, image) runs it as it runs the loaded XML.\n"
+        << "inline constexpr vigil::cascade_view view{kind, window, categories, stages, trees,\n"
+        << "                                          nodes, leaves, subsets, haar_features, lbp_features};\n\n"
+        << "/// An owning copy, for code that wants a vigil::cascade value (copies the tables onto the heap).\n"
+        << "inline vigil::cascade make() { return vigil::cascade_from_tables(view); }\n\n"
+        << "}  // namespace vigil_cascades::" << name << "\n";
     return out ? 0 : 1;
 }

@@ -1,10 +1,14 @@
 // The cascade compiled into the binary by tools/cascade_to_header (generated at build time by the
-// block at the end of tests/CMakeLists.txt) equals the loaded one value for value and detects
-// exactly what the loaded one and OpenCV detect.
+// block at the end of tests/CMakeLists.txt): a constexpr cascade_view over constexpr tables, a
+// cascade in ROM. It equals the loaded XML value for value, is built without a heap, and detects
+// exactly what the loaded cascade and OpenCV detect, on real images.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cstdlib>
+#include <new>
 #include <vigil/haar.hpp>
 
 #include "test_data.hpp"
@@ -17,35 +21,90 @@
 #include <opencv2/objdetect.hpp>
 #endif
 
-#if VIGIL_HAVE_COMPILED_CASCADE && VIGIL_HAVE_OPENCV
-TEST_CASE("compiled-in cascade: same tables and same detections as the loaded XML") {
-    using namespace vigil;
-    const cascade compiled = vigil_cascades::frontalface_default::make();
-    const cascade loaded = load_cascade(VIGIL_COMPILED_CASCADE_XML);
-    CHECK(compiled == loaded);
-    static_assert(vigil_cascades::frontalface_default::window == extent<int>{24, 24});
-    static_assert(vigil_cascades::frontalface_default::stages.size() == 25);
+// Every heap allocation of the test program is counted here (the replaceable global operator new;
+// the array and sized forms of the library call these). Not inlined: g++ would otherwise see
+// free() applied to what it takes for the built-in operator new (-Wmismatched-new-delete).
+namespace {
+std::atomic<long> heap_allocations{0};
+}
+[[gnu::noinline]] void* operator new(std::size_t size) {
+    ++heap_allocations;
+    if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+    throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-    const auto photo = vigil_test::data_file("yale_faces_original/pgm/03_normal.pgm");
-    if (!photo) return;
-    const cv::Mat grey = cv::imread(photo->string(), cv::IMREAD_GRAYSCALE);
-    REQUIRE_FALSE(grey.empty());
-    const image_view<const gray8> view(grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step));
-    detect_params p;
-    p.min_neighbors = 0;
-    const auto a = detect(compiled, view, p);
-    CHECK(a == detect(loaded, view, p));
+#if VIGIL_HAVE_COMPILED_CASCADE && VIGIL_HAVE_OPENCV
+namespace {
+
+namespace compiled = vigil_cascades::frontalface_default;
+
+/// The view a program builds at run time from tables in ROM (not a constant the compiler folds).
+[[gnu::noinline]] vigil::cascade_view view_of_tables() {
+    return {compiled::kind,  compiled::window, compiled::categories, compiled::stages,        compiled::trees,
+            compiled::nodes, compiled::leaves, compiled::subsets,    compiled::haar_features, compiled::lbp_features};
+}
+
+}  // namespace
+
+TEST_CASE("compiled-in cascade: a constexpr view equal to the loaded XML, built without a heap") {
+    using namespace vigil;
+    // A constant: the compiler built it, no code runs for it.
+    static_assert(compiled::view.window == extent<int>{24, 24});
+    static_assert(compiled::view.stages.size() == 25 && compiled::view.stump_based());
+    static_assert(compiled::view.kind == feature_kind::haar && compiled::view.feature_count() == 2913);
+
+    const long before = heap_allocations;
+    const cascade_view rom = view_of_tables();
+    CHECK(heap_allocations - before == 0);
+    const long before_copy = heap_allocations;
+    const cascade copy = cascade_from_tables(rom);  // the owning copy allocates (the counter counts)
+    CHECK(heap_allocations - before_copy > 0);
+
+    const cascade loaded = load_cascade(VIGIL_COMPILED_CASCADE_XML);
+    CHECK(rom == compiled::view);
+    CHECK(rom == cascade_view(loaded));  // value for value, every table
+    CHECK(copy == loaded);
+    CHECK(compiled::make() == loaded);
+    CHECK_NOTHROW(validate(rom, "rom"));
+}
+
+TEST_CASE("compiled-in cascade: the ROM view detects what the loaded XML and OpenCV detect") {
+    using namespace vigil;
+    const cascade loaded = load_cascade(VIGIL_COMPILED_CASCADE_XML);
     cv::CascadeClassifier theirs(VIGIL_COMPILED_CASCADE_XML);
     cv::setNumThreads(1);
-    std::vector<cv::Rect> r;
-    theirs.detectMultiScale(grey, r, 1.1, 0, 0);
-    std::vector<std::array<int, 4>> x, y;
-    for (const auto& d : a) x.push_back({d.box.x, d.box.y, d.box.width, d.box.height});
-    for (const auto& b : r) y.push_back({b.x, b.y, b.width, b.height});
-    std::sort(x.begin(), x.end());
-    std::sort(y.begin(), y.end());
-    CHECK(x == y);
-    CHECK_FALSE(x.empty());
+    int images = 0;
+    bool found = false;
+    for (const char* file : {"yale_faces_original/pgm/03_normal.pgm", "dlib_faces_landmarks/2008_002470.jpg",
+                             "dlib_faces_landmarks/2009_004587.jpg"}) {
+        const auto photo = vigil_test::data_file(file);
+        if (!photo) continue;
+        const cv::Mat grey = cv::imread(photo->string(), cv::IMREAD_GRAYSCALE);
+        REQUIRE_FALSE(grey.empty());
+        ++images;
+        const image_view<const gray8> view(grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step));
+        for (const int neighbours : {0, 3}) {
+            detect_params p;
+            p.min_neighbors = neighbours;
+            const auto from_rom = detect(compiled::view, view, p);
+            INFO(file << " min_neighbors " << neighbours);
+            CHECK(from_rom == detect(loaded, view, p));  // boxes, neighbour counts and scores, in order
+            std::vector<cv::Rect> r;
+            std::vector<int> n;
+            theirs.detectMultiScale(grey, r, n, 1.1, neighbours, 0);
+            std::vector<std::array<int, 5>> ours, opencv;
+            for (const auto& d : from_rom) ours.push_back({d.box.x, d.box.y, d.box.width, d.box.height, d.neighbors});
+            for (std::size_t i = 0; i < r.size(); ++i) opencv.push_back({r[i].x, r[i].y, r[i].width, r[i].height, n[i]});
+            std::sort(ours.begin(), ours.end());
+            std::sort(opencv.begin(), opencv.end());
+            CHECK(ours == opencv);
+            found = found || !ours.empty();
+        }
+    }
+    if (images == 0) vigil_test::skipped("no face photos in the data folder");
+    else CHECK(found);
 }
 #else
 TEST_CASE("compiled-in cascade") { vigil_test::skipped("no compiled-in cascade (tools off, opencv-data or OpenCV missing)"); }

@@ -1,9 +1,11 @@
 // A boosted cascade of weak classifiers (Sect. 4.2.3, Fig. 4.17) in the data model of OpenCV's
 // cv::CascadeClassifier: stages with thresholds, each a sum of decision trees (usually stumps)
 // over Haar-like or LBP features. A cascade is a plain value; load it from OpenCV XML with
-// vigil/haar/load.hpp or compile it in with tools/cascade_to_header.
+// vigil/haar/load.hpp. A cascade_view is the same tables without owning them: a view of a loaded
+// cascade, or of the constexpr tables tools/cascade_to_header writes (a cascade in ROM).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -53,6 +55,8 @@ struct cascade_stage {
 /// The value OpenCV subtracts from every stage threshold when loading a cascade.
 inline constexpr float stage_threshold_epsilon = 1e-5f;
 
+struct cascade_view;
+
 struct cascade {
     feature_kind kind = feature_kind::haar;
     extent<int> window{};                  // the training window, the smallest detection
@@ -65,25 +69,67 @@ struct cascade {
     std::vector<haar_feature> haar_features;
     std::vector<lbp_feature> lbp_features;
 
-    [[nodiscard]] int subset_words() const noexcept { return (categories + 31) / 32; }
-    [[nodiscard]] bool empty() const noexcept { return stages.empty(); }
-    [[nodiscard]] int feature_count() const noexcept {
+    /// The view of these tables (valid while the cascade lives unchanged): a cascade goes wherever
+    /// a cascade_view does.
+    operator cascade_view() const noexcept;  // NOLINT(google-explicit-constructor)
+    // The queries of cascade_view, defined there once.
+    [[nodiscard]] int subset_words() const noexcept;
+    [[nodiscard]] bool empty() const noexcept;
+    [[nodiscard]] int feature_count() const noexcept;
+    [[nodiscard]] bool stump_based() const noexcept;
+    friend bool operator==(const cascade&, const cascade&) = default;
+};
+
+/// A cascade that does not own its tables: spans over them, such as the `constexpr` arrays that
+/// tools/cascade_to_header writes, so that a cascade can live in ROM and run without a heap.
+/// detect, evaluate_window and validate take a view; a `cascade` converts to one. Copying a view
+/// copies ten spans, never the tables.
+struct cascade_view {
+    feature_kind kind = feature_kind::haar;
+    extent<int> window{};
+    int categories = 0;
+    std::span<const cascade_stage> stages;
+    std::span<const weak_tree> trees;
+    std::span<const tree_node> nodes;
+    std::span<const float> leaves;
+    std::span<const std::int32_t> subsets;
+    std::span<const haar_feature> haar_features;
+    std::span<const lbp_feature> lbp_features;
+
+    [[nodiscard]] constexpr int subset_words() const noexcept { return (categories + 31) / 32; }
+    [[nodiscard]] constexpr bool empty() const noexcept { return stages.empty(); }
+    [[nodiscard]] constexpr int feature_count() const noexcept {
         return static_cast<int>(kind == feature_kind::haar ? haar_features.size() : lbp_features.size());
     }
     /// True when every tree is a single node (a stump), OpenCV's maxNodesPerTree == 1.
-    [[nodiscard]] bool stump_based() const noexcept {
+    [[nodiscard]] constexpr bool stump_based() const noexcept {
         for (const auto& t : trees)
             if (t.node_count != 1) return false;
         return !trees.empty();
     }
-    friend bool operator==(const cascade&, const cascade&) = default;
+    /// The same values in every table (wherever the tables are).
+    friend constexpr bool operator==(const cascade_view& a, const cascade_view& b) {
+        return a.kind == b.kind && a.window == b.window && a.categories == b.categories &&
+               std::ranges::equal(a.stages, b.stages) && std::ranges::equal(a.trees, b.trees) &&
+               std::ranges::equal(a.nodes, b.nodes) && std::ranges::equal(a.leaves, b.leaves) &&
+               std::ranges::equal(a.subsets, b.subsets) && std::ranges::equal(a.haar_features, b.haar_features) &&
+               std::ranges::equal(a.lbp_features, b.lbp_features);
+    }
 };
+
+inline cascade::operator cascade_view() const noexcept {
+    return {kind, window, categories, stages, trees, nodes, leaves, subsets, haar_features, lbp_features};
+}
+inline int cascade::subset_words() const noexcept { return cascade_view(*this).subset_words(); }
+inline bool cascade::empty() const noexcept { return cascade_view(*this).empty(); }
+inline int cascade::feature_count() const noexcept { return cascade_view(*this).feature_count(); }
+inline bool cascade::stump_based() const noexcept { return cascade_view(*this).stump_based(); }
 
 /// Throws vigil::error (prefixed with `source`) unless the cascade is consistent: a positive
 /// window, at least one stage, every index in range, every tree with node_count + 1 leaves and
 /// branches inside the tree that only go forward (so a tree walk ends), every feature rectangle
 /// inside the window, finite numbers.
-inline void validate(const cascade& c, const std::string& source = "cascade") {
+inline void validate(const cascade_view& c, const std::string& source = "cascade") {
     const auto bad = [&](const std::string& what) { fail(source + ": " + what); };
     if (c.window.width <= 0 || c.window.height <= 0)
         bad("window " + std::to_string(c.window.width) + "x" + std::to_string(c.window.height) + " is not positive");
@@ -160,26 +206,33 @@ inline void validate(const cascade& c, const std::string& source = "cascade") {
     }
 }
 
-/// A cascade from constant tables, as tools/cascade_to_header writes them (a cascade compiled
-/// into the program, no XML parser at run time). Validated; throws vigil::error when inconsistent.
+/// An owning copy of the tables of `v`, validated first (throws vigil::error when inconsistent),
+/// for code that wants a `cascade` value. detect and evaluate_window take the view itself: a
+/// compiled-in cascade needs no copy and no heap (tools/cascade_to_header).
+inline cascade cascade_from_tables(const cascade_view& v) {
+    validate(v, "cascade_from_tables");
+    cascade c;
+    c.kind = v.kind;
+    c.window = v.window;
+    c.categories = v.categories;
+    c.stages.assign(v.stages.begin(), v.stages.end());
+    c.trees.assign(v.trees.begin(), v.trees.end());
+    c.nodes.assign(v.nodes.begin(), v.nodes.end());
+    c.leaves.assign(v.leaves.begin(), v.leaves.end());
+    c.subsets.assign(v.subsets.begin(), v.subsets.end());
+    c.haar_features.assign(v.haar_features.begin(), v.haar_features.end());
+    c.lbp_features.assign(v.lbp_features.begin(), v.lbp_features.end());
+    return c;
+}
+
+/// The same from the tables one by one (the form of the headers tools/cascade_to_header wrote
+/// before it wrote a cascade_view; kept for them).
 inline cascade cascade_from_tables(feature_kind kind, extent<int> window, int categories,
                                    std::span<const cascade_stage> stages, std::span<const weak_tree> trees,
                                    std::span<const tree_node> nodes, std::span<const float> leaves,
                                    std::span<const std::int32_t> subsets, std::span<const haar_feature> haar,
                                    std::span<const lbp_feature> lbp) {
-    cascade c;
-    c.kind = kind;
-    c.window = window;
-    c.categories = categories;
-    c.stages.assign(stages.begin(), stages.end());
-    c.trees.assign(trees.begin(), trees.end());
-    c.nodes.assign(nodes.begin(), nodes.end());
-    c.leaves.assign(leaves.begin(), leaves.end());
-    c.subsets.assign(subsets.begin(), subsets.end());
-    c.haar_features.assign(haar.begin(), haar.end());
-    c.lbp_features.assign(lbp.begin(), lbp.end());
-    validate(c, "cascade_from_tables");
-    return c;
+    return cascade_from_tables(cascade_view{kind, window, categories, stages, trees, nodes, leaves, subsets, haar, lbp});
 }
 
 }  // namespace vigil::inline VIGIL_ABI

@@ -17,9 +17,11 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "vigil/core/config.hpp"
+#include "vigil/core/detail/simd.hpp"
 #include "vigil/core/error.hpp"
 #include "vigil/core/geometry.hpp"
 #include "vigil/core/image_view.hpp"
@@ -28,6 +30,7 @@
 #include "vigil/core/resize.hpp"
 #include "vigil/haar/cascade.hpp"
 #include "vigil/haar/detail/scan_avx2.hpp"
+#include "vigil/haar/feature.hpp"
 #include "vigil/haar/group.hpp"
 
 namespace vigil::inline VIGIL_ABI {
@@ -96,7 +99,8 @@ inline std::vector<level> pyramid(extent<int> win, extent<int> image, const dete
 }
 
 // Integral planes of one pyramid level, all with the same row stride: the upright sum, the squared
-// sum (mod 2^32, like OpenCV's CV_32S squared integral) and, when needed, the tilted sum.
+// sum and, when needed, the tilted sum, uint32 (mod 2^32, like OpenCV's CV_32S planes; window
+// differences taken mod 2^32 are exact), computed by the kernels of vigil/core/integral.hpp.
 struct planes {
     std::vector<std::uint32_t> data;
     std::vector<std::uint32_t> split;  // data split by parity (SIMD scanner at step 2)
@@ -104,6 +108,8 @@ struct planes {
     std::ptrdiff_t stride = 0, plane = 0;
 };
 
+// A feature compiled for one row stride: the offsets of its rectangles' corners (top-left,
+// top-right, bottom-left, bottom-right) from a window's top-left entry, and its weights.
 struct rect_offsets {
     std::int32_t o[3][4]{};
     float w[3]{};
@@ -114,7 +120,7 @@ struct haar_stump {
     double left = 0, right = 0;
 };
 struct lbp_offsets {
-    std::int32_t o[16]{};
+    std::int32_t o[16]{};  // the 4x4 corners of the 3x3 blocks, row by row
 };
 struct lbp_stump {
     lbp_offsets f;
@@ -122,29 +128,33 @@ struct lbp_stump {
     double left = 0, right = 0;
 };
 
+/// What the stump scanners read, in one plane layout: the corners of the variance window (shrunk
+/// by one pixel) in the sum and squared-sum planes, and every stump with its feature inline.
+struct stump_table {
+    std::int32_t norm[4]{}, norm_sq[4]{};
+    std::vector<haar_stump> haar;
+    std::vector<lbp_stump> lbp;
+};
+
 /// The cascade with every feature turned into offsets for one row stride.
 struct program {
-    const cascade* source = nullptr;
+    cascade_view source;
     std::ptrdiff_t stride = 0, plane = 0;
     bool tilted = false, stumps = false;
-    std::int32_t norm[4]{};
     double norm_area = 0;
-    std::vector<rect_offsets> haar;
+    std::vector<rect_offsets> haar;  // per feature, for tree cascades
     std::vector<lbp_offsets> lbp;
-    std::vector<haar_stump> haar_stumps;
-    std::vector<lbp_stump> lbp_stumps;
     std::vector<double> stage_threshold;
-    // For the SIMD scanner at step 2: the same stumps with offsets into the planes split by column
-    // parity (even entries, then odd ones: `split_half` entries each), so that the windows
-    // x, x + 2, ..., x + 14 read eight consecutive entries.
+    stump_table plain;  // offsets into the planes
+    // For the SIMD scanner at step 2: the same offsets into the planes split by column parity
+    // (even entries, then odd ones: `split_half` entries each), so that the windows x, x + 2, ...,
+    // x + 14 read eight consecutive entries.
+    stump_table split;
     std::ptrdiff_t buffer = 0, split_half = 0;
-    std::int32_t split_norm[4]{}, split_norm_sq[4]{};
-    std::vector<haar_stump> haar_split;
-    std::vector<lbp_stump> lbp_split;
 };
 
 /// The planes' entry count (with the SIMD slack), even.
-inline std::ptrdiff_t buffer_size(const cascade& c, bool tilted, std::ptrdiff_t plane) {
+inline std::ptrdiff_t buffer_size(const cascade_view& c, bool tilted, std::ptrdiff_t plane) {
     const std::ptrdiff_t n = c.kind == feature_kind::haar ? (tilted ? 3 : 2) : 1;
     return plane * n + 64;
 }
@@ -152,9 +162,9 @@ inline std::int32_t split_offset(std::int32_t o, std::ptrdiff_t half) {
     return static_cast<std::int32_t>((o & 1) * half + (o >> 1));
 }
 
-inline program compile(const cascade& c, std::ptrdiff_t stride, std::ptrdiff_t plane) {
+inline program compile(const cascade_view& c, std::ptrdiff_t stride, std::ptrdiff_t plane) {
     program p;
-    p.source = &c;
+    p.source = c;
     p.stride = stride;
     p.plane = plane;
     p.stumps = c.stump_based();
@@ -162,8 +172,12 @@ inline program compile(const cascade& c, std::ptrdiff_t stride, std::ptrdiff_t p
     for (const auto& s : c.stages) p.stage_threshold.push_back(static_cast<double>(s.threshold));
     if (c.kind == feature_kind::haar) {
         const rect<int> n{1, 1, c.window.width - 2, c.window.height - 2};
-        p.norm[0] = at(n.x, n.y), p.norm[1] = at(n.x + n.width, n.y), p.norm[2] = at(n.x, n.y + n.height);
-        p.norm[3] = at(n.x + n.width, n.y + n.height);
+        const std::int32_t norm[4] = {at(n.x, n.y), at(n.x + n.width, n.y), at(n.x, n.y + n.height),
+                                      at(n.x + n.width, n.y + n.height)};
+        for (int k = 0; k < 4; ++k) {
+            p.plain.norm[k] = norm[k];
+            p.plain.norm_sq[k] = static_cast<std::int32_t>(norm[k] + plane);
+        }
         p.norm_area = static_cast<double>(n.width * n.height);
         for (const auto& f : c.haar_features) {
             p.tilted = p.tilted || f.tilted;
@@ -184,11 +198,11 @@ inline program compile(const cascade& c, std::ptrdiff_t stride, std::ptrdiff_t p
             p.haar.push_back(r);
         }
         if (p.stumps)
-            for (std::size_t t = 0; t < c.trees.size(); ++t) {
-                const auto& node = c.nodes[static_cast<std::size_t>(c.trees[t].first_node)];
-                const auto leaf = static_cast<std::size_t>(c.trees[t].first_leaf);
-                p.haar_stumps.push_back({p.haar[static_cast<std::size_t>(node.feature)], node.threshold,
-                                         static_cast<double>(c.leaves[leaf]), static_cast<double>(c.leaves[leaf + 1])});
+            for (const weak_tree& t : c.trees) {
+                const auto& node = c.nodes[static_cast<std::size_t>(t.first_node)];
+                const auto leaf = static_cast<std::size_t>(t.first_leaf);
+                p.plain.haar.push_back({p.haar[static_cast<std::size_t>(node.feature)], node.threshold,
+                                        static_cast<double>(c.leaves[leaf]), static_cast<double>(c.leaves[leaf + 1])});
             }
     } else {
         for (const auto& f : c.lbp_features) {
@@ -198,204 +212,217 @@ inline program compile(const cascade& c, std::ptrdiff_t stride, std::ptrdiff_t p
             p.lbp.push_back(r);
         }
         if (p.stumps)
-            for (std::size_t t = 0; t < c.trees.size(); ++t) {
-                const auto n = static_cast<std::size_t>(c.trees[t].first_node);
-                const auto leaf = static_cast<std::size_t>(c.trees[t].first_leaf);
+            for (const weak_tree& t : c.trees) {
+                const auto n = static_cast<std::size_t>(t.first_node);
+                const auto leaf = static_cast<std::size_t>(t.first_leaf);
                 lbp_stump s;
                 s.f = p.lbp[static_cast<std::size_t>(c.nodes[n].feature)];
                 for (std::size_t k = 0; k < 8; ++k) s.subset[k] = static_cast<std::uint32_t>(c.subsets[n * 8 + k]);
                 s.left = static_cast<double>(c.leaves[leaf]);
                 s.right = static_cast<double>(c.leaves[leaf + 1]);
-                p.lbp_stumps.push_back(s);
+                p.plain.lbp.push_back(s);
             }
     }
     p.buffer = buffer_size(c, p.tilted, plane);
     p.split_half = p.buffer / 2;
-    for (int k = 0; k < 4; ++k) {
-        p.split_norm[k] = split_offset(p.norm[k], p.split_half);
-        p.split_norm_sq[k] = split_offset(static_cast<std::int32_t>(p.norm[k] + plane), p.split_half);
-    }
-    for (haar_stump st : p.haar_stumps) {
+    p.split = p.plain;
+    const auto to_split = [&](std::int32_t& o) { o = split_offset(o, p.split_half); };
+    for (auto& o : p.split.norm) to_split(o);
+    for (auto& o : p.split.norm_sq) to_split(o);
+    for (haar_stump& st : p.split.haar)
         for (auto& r : st.f.o)
-            for (auto& o : r) o = split_offset(o, p.split_half);
-        p.haar_split.push_back(st);
-    }
-    for (lbp_stump st : p.lbp_stumps) {
-        for (auto& o : st.f.o) o = split_offset(o, p.split_half);
-        p.lbp_split.push_back(st);
-    }
+            for (auto& o : r) to_split(o);
+    for (lbp_stump& st : p.split.lbp)
+        for (auto& o : st.f.o) to_split(o);
     return p;
 }
 
-inline std::int32_t box(const std::uint32_t* w, const std::int32_t* o) noexcept {
-    return static_cast<std::int32_t>(w[o[0]] - w[o[1]] - w[o[2]] + w[o[3]]);
-}
-// OpenCV's HaarEvaluator::OptFeature::calc: float products and sums in this order.
-inline float haar_value(const rect_offsets& f, const std::uint32_t* w) noexcept {
-    float v = f.w[0] * static_cast<float>(box(w, f.o[0])) + f.w[1] * static_cast<float>(box(w, f.o[1]));
-    if (f.w[2] != 0.0f) v += f.w[2] * static_cast<float>(box(w, f.o[2]));
-    return v;
-}
-inline int lbp_value(const lbp_offsets& f, const std::uint32_t* w) noexcept {
-    const auto s = [&](int a, int b, int c, int d) {
-        return static_cast<std::int32_t>(w[f.o[a]] - w[f.o[b]] - w[f.o[c]] + w[f.o[d]]);
-    };
-    const std::int32_t c = s(5, 6, 9, 10);
-    return (s(0, 1, 4, 5) >= c ? 128 : 0) | (s(1, 2, 5, 6) >= c ? 64 : 0) | (s(2, 3, 6, 7) >= c ? 32 : 0) |
-           (s(6, 7, 10, 11) >= c ? 16 : 0) | (s(10, 11, 14, 15) >= c ? 8 : 0) | (s(9, 10, 13, 14) >= c ? 4 : 0) |
-           (s(8, 9, 12, 13) >= c ? 2 : 0) | (s(4, 5, 8, 9) >= c ? 1 : 0);
+// ---- the arithmetic of one window, or of eight (detail/scan_avx2.hpp) ----------------------------
+// Written once as templates over the lane type W: one_window below (plain numbers), or
+// avx2::eight_windows (eight lanes of the same arithmetic). The feature values themselves are
+// those of feature.hpp (haar_feature_value, lbp_feature_code).
+
+/// One window: the one whose top-left integral entry is w.
+struct one_window {
+    const std::uint32_t* w;
+    using floats = float;
+    using doubles = double;
+    [[nodiscard]] std::uint32_t entry(std::int32_t o) const noexcept { return w[o]; }
+};
+[[nodiscard]] constexpr std::int32_t to_signed(std::uint32_t v) noexcept { return static_cast<std::int32_t>(v); }
+[[nodiscard]] constexpr double to_double(std::int32_t v) noexcept { return static_cast<double>(v); }
+[[nodiscard]] constexpr double to_double(std::uint32_t v) noexcept { return static_cast<double>(v); }
+[[nodiscard]] constexpr double to_double(float v) noexcept { return static_cast<double>(v); }
+[[nodiscard]] constexpr float to_float(double v) noexcept { return static_cast<float>(v); }
+[[nodiscard]] inline double root_of_at_least_one(double v) noexcept { return std::sqrt(std::max(v, 1.0)); }
+[[nodiscard]] constexpr double select(bool set, double if_set, double otherwise) noexcept { return set ? if_set : otherwise; }
+/// Whether the LBP code (0..255) is in the 256-bit set `subset`: bit code % 32 of word code / 32.
+[[nodiscard]] constexpr bool in_subset(int code, const std::uint32_t* subset) noexcept {
+    return (subset[code >> 5] & (1u << (code & 31))) != 0;
 }
 
-/// cv::HaarEvaluator::setWindow's variance normalisation: false (window rejected) when the
-/// normalised variance is zero or when area / stddev-factor is not below 0.1.
-inline bool variance_factor(const program& p, const std::uint32_t* w, float& factor) noexcept {
-    const auto sum = static_cast<std::int32_t>(w[p.norm[0]] - w[p.norm[1]] - w[p.norm[2]] + w[p.norm[3]]);
-    const std::uint32_t* q = w + p.plane;
-    const std::uint32_t sq = q[p.norm[0]] - q[p.norm[1]] - q[p.norm[2]] + q[p.norm[3]];
-    double nf = p.norm_area * static_cast<double>(sq) - static_cast<double>(sum) * static_cast<double>(sum);
-    if (!(nf > 0.)) return false;
-    nf = std::sqrt(nf);
-    factor = static_cast<float>(1. / nf);
-    return p.norm_area * static_cast<double>(factor) < 1e-1;
+/// The sum over the rectangle whose corners lie at offsets o[0..3] from the window (Eq. 3.5), mod 2^32.
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto box_sum(const W& at, const std::int32_t* o) {
+    return at.entry(o[0]) - at.entry(o[1]) - at.entry(o[2]) + at.entry(o[3]);
 }
 
-/// The stage loop of Fig. 4.17: stage s passes when its sum of leaf values, `stage_sum(s)`
-/// (accumulated in double, as OpenCV does), reaches p.stage_threshold[s]. Returns run()'s code
-/// and sets `sum` to the last stage sum.
-template <class StageSum>
-[[gnu::always_inline]] inline int run_stages(const program& p, double& sum, StageSum&& stage_sum) {
-    double t = 0;
-    for (std::size_t s = 0; s < p.source->stages.size(); ++s) {
-        t = stage_sum(s);
-        if (t < p.stage_threshold[s]) {
-            sum = t;
-            return -static_cast<int>(s);
-        }
+/// box(i) = the sum over rectangle i of a compiled Haar feature, as OpenCV's int.
+template <class W>
+struct haar_boxes {
+    const W& at;
+    const std::int32_t (*o)[4];
+    [[nodiscard, gnu::always_inline]] auto operator()(int i) const { return to_signed(box_sum(at, o[i])); }
+};
+
+/// block(i, j) = the sum over block (i, j) of a compiled LBP feature (o: its 4x4 corners, row by
+/// row; a corner shared by several blocks is one load once the compiler has merged them).
+template <class W>
+struct lbp_blocks {
+    const W& at;
+    const std::int32_t* o;
+    [[nodiscard, gnu::always_inline]] auto operator()(int i, int j) const {
+        const int k = 4 * j + i;
+        return to_signed(at.entry(o[k]) - at.entry(o[k + 1]) - at.entry(o[k + 4]) + at.entry(o[k + 5]));
     }
-    sum = t;
-    return 1;
+};
+
+/// cv::HaarEvaluator::setWindow's variance normalisation at the window(s) `at`: over the window
+/// shrunk by one pixel (corners `norm` in the sum plane, `norm_sq` in the squared one),
+/// nf = area * sqsum - sum^2 in double, each product rounded on its own; the features are scaled
+/// by factor = (float)(1 / sqrt(nf)), and a window passes when nf > 0 and area * factor < 0.1
+/// (OpenCV 4's test against flat windows). Returns the factor and whether each window passed.
+/// nf is integer-valued (products of integers, rounded to doubles, which are integers from 2^53
+/// on), so where it is positive it is >= 1 and the max(nf, 1) of root_of_at_least_one changes
+/// nothing; where it is not, the window fails and the 1 only keeps the division defined.
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto variance_normalisation(const program& p, const W& at, const std::int32_t* norm,
+                                                                     const std::int32_t* norm_sq) {
+    const auto sum = to_double(to_signed(box_sum(at, norm)));
+    const auto nf = unfused(p.norm_area * to_double(box_sum(at, norm_sq))) - unfused(sum * sum);
+    const auto factor = to_float(1.0 / root_of_at_least_one(nf));
+    return std::pair{factor, (nf > 0.0) & (p.norm_area * to_double(factor) < 0.1)};
 }
 
-/// The leaf sum of stage s of a tree cascade: each tree is walked from its root, going left at
-/// node index ni when goes_left(ni).
-template <class GoesLeft>
-[[gnu::always_inline]] inline double tree_stage_sum(const cascade& c, std::size_t s, GoesLeft&& goes_left) {
-    double t = 0;
-    const auto& stage = c.stages[s];
-    for (int k = 0; k < stage.tree_count; ++k) {
-        const auto& tree = c.trees[static_cast<std::size_t>(stage.first_tree + k)];
-        int idx = 0;
-        do {
-            const auto ni = static_cast<std::size_t>(tree.first_node + idx);
-            idx = goes_left(ni) ? c.nodes[ni].left : c.nodes[ni].right;
-        } while (idx > 0);
-        t += static_cast<double>(c.leaves[static_cast<std::size_t>(tree.first_leaf - idx)]);
-    }
+/// The stage sum of the stumps [first, first + n) of a Haar cascade: each adds its left leaf when
+/// the normalised feature value is below its threshold, else its right leaf, in double and in
+/// file order as OpenCV adds them (the disassembly shows cvtss2sd/addsd).
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto haar_stump_sum(const haar_stump* st, int n, const W& at,
+                                                             const typename W::floats& nf) {
+    typename W::doubles t{};
+    for (int i = 0; i < n; ++i, ++st)
+        t = t + select(haar_feature_value(st->f.w, haar_boxes<W>{at, st->f.o}) * nf < st->threshold, st->left, st->right);
     return t;
+}
+
+/// The same for LBP stumps: the left leaf when the feature's code is in the stump's subset.
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto lbp_stump_sum(const lbp_stump* st, int n, const W& at) {
+    typename W::doubles t{};
+    for (int i = 0; i < n; ++i, ++st)
+        t = t + select(in_subset(lbp_feature_code(lbp_blocks<W>{at, st->f.o}), st->subset), st->left, st->right);
+    return t;
+}
+
+/// The sum of stage si of a stump cascade, its stumps from `first` in `table` (advanced past them).
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto stump_stage_sum(const program& p, const stump_table& table, std::size_t si,
+                                                              std::size_t& first, const W& at,
+                                                              const typename W::floats& nf) {
+    const int n = p.source.stages[si].tree_count;
+    const auto t = p.source.kind == feature_kind::haar ? haar_stump_sum(table.haar.data() + first, n, at, nf)
+                                                       : lbp_stump_sum(table.lbp.data() + first, n, at);
+    first += static_cast<std::size_t>(n);
+    return t;
+}
+
+/// The stage loop of Fig. 4.17 for a stump cascade at one window, stages [si, end) with their
+/// stumps from `first`: returns the stage that rejects the window (its sum is below the stage
+/// threshold), or the stage count when all pass; `sum` receives the last stage sum.
+inline std::size_t run_stumps(const program& p, const one_window& at, float nf, std::size_t si, std::size_t first,
+                              double& sum) {
+    for (; si < p.source.stages.size(); ++si) {
+        sum = stump_stage_sum(p, p.plain, si, first, at, nf);
+        if (sum < p.stage_threshold[si]) return si;
+    }
+    return si;
+}
+
+/// The same for a tree cascade: each tree is walked from its root, going left when the node's
+/// test holds (normalised value below the threshold; LBP code in the node's subset), and adds the
+/// leaf it ends in.
+inline std::size_t run_trees(const program& p, const one_window& at, float nf, double& sum) {
+    const cascade_view& c = p.source;
+    const auto words = static_cast<std::size_t>(c.subset_words());
+    const auto* subsets = reinterpret_cast<const std::uint32_t*>(c.subsets.data());  // may alias: int32 and uint32
+    const auto goes_left = [&](std::size_t ni) {
+        const auto f = static_cast<std::size_t>(c.nodes[ni].feature);
+        if (c.kind == feature_kind::haar)
+            return haar_feature_value(p.haar[f].w, haar_boxes<one_window>{at, p.haar[f].o}) * nf < c.nodes[ni].threshold;
+        return in_subset(lbp_feature_code(lbp_blocks<one_window>{at, p.lbp[f].o}), subsets + ni * words);
+    };
+    for (std::size_t s = 0; s < c.stages.size(); ++s) {
+        double t = 0;
+        const auto& stage = c.stages[s];
+        for (int k = 0; k < stage.tree_count; ++k) {
+            const auto& tree = c.trees[static_cast<std::size_t>(stage.first_tree + k)];
+            int idx = 0;
+            do {
+                const auto ni = static_cast<std::size_t>(tree.first_node + idx);
+                idx = goes_left(ni) ? c.nodes[ni].left : c.nodes[ni].right;
+            } while (idx > 0);
+            t += static_cast<double>(c.leaves[static_cast<std::size_t>(tree.first_leaf - idx)]);
+        }
+        sum = t;
+        if (t < p.stage_threshold[s]) return s;
+    }
+    return c.stages.size();
 }
 
 /// Runs the cascade at the window whose top-left integral entry is `w`. Returns OpenCV's runAt
 /// code: 1 passed, -k rejected at stage k (0 for stage 0), -1 also for a failed variance test
 /// (`variance_failed` tells the two apart); `sum` receives the last stage sum.
 inline int run(const program& p, const std::uint32_t* w, double& sum, bool& variance_failed) {
-    const cascade& c = *p.source;
+    const one_window at{w};
     variance_failed = false;
-    if (c.kind == feature_kind::haar) {
-        float vnf = 1.f;
-        if (!variance_factor(p, w, vnf)) {
+    float nf = 1.f;
+    if (p.source.kind == feature_kind::haar) {
+        const auto [factor, passed] = variance_normalisation(p, at, p.plain.norm, p.plain.norm_sq);
+        if (!passed) {
             variance_failed = true;
             return -1;
         }
-        if (p.stumps) {
-            const haar_stump* st = p.haar_stumps.data();
-            return run_stages(p, sum, [&](std::size_t s) {
-                double t = 0;
-                for (int i = 0; i < c.stages[s].tree_count; ++i, ++st) {
-                    const float v = haar_value(st->f, w) * vnf;
-                    t += v < st->threshold ? st->left : st->right;
-                }
-                return t;
-            });
-        }
-        return run_stages(p, sum, [&](std::size_t s) {
-            return tree_stage_sum(c, s, [&](std::size_t ni) {
-                const auto& node = c.nodes[ni];
-                return haar_value(p.haar[static_cast<std::size_t>(node.feature)], w) * vnf < node.threshold;
-            });
-        });
+        nf = factor;
     }
-    // LBP: a node goes left when the feature's code is in its category subset.
-    if (p.stumps) {
-        const lbp_stump* st = p.lbp_stumps.data();
-        return run_stages(p, sum, [&](std::size_t s) {
-            double t = 0;
-            for (int i = 0; i < c.stages[s].tree_count; ++i, ++st) {
-                const int code = lbp_value(st->f, w);
-                t += (st->subset[code >> 5] & (1u << (code & 31))) ? st->left : st->right;
-            }
-            return t;
-        });
-    }
-    const std::size_t words = static_cast<std::size_t>(c.subset_words());
-    return run_stages(p, sum, [&](std::size_t s) {
-        return tree_stage_sum(c, s, [&](std::size_t ni) {
-            const int code = lbp_value(p.lbp[static_cast<std::size_t>(c.nodes[ni].feature)], w);
-            const auto word = static_cast<std::uint32_t>(c.subsets[ni * words + static_cast<std::size_t>(code >> 5)]);
-            return (word & (1u << (code & 31))) != 0;
-        });
-    });
+    const std::size_t stage = p.stumps ? run_stumps(p, at, nf, 0, 0, sum) : run_trees(p, at, nf, sum);
+    return stage == p.source.stages.size() ? 1 : -static_cast<int>(stage);
 }
 
-/// Resizes `image` to the level and fills the integral planes (stride p.stride).
+/// Resizes `image` to the level and fills the integral planes (stride p.stride) with the kernels
+/// of vigil/core/integral.hpp; with `split`, also the planes split by column parity.
 inline void prepare(const program& p, image_view<const gray8> image, const level& l, planes& buf, bool split = false) {
     const int w = l.size.width, h = l.size.height;
     buf.scaled.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-    image_view<gray8> scaled(buf.scaled.data(), w, h);
+    const image_view<gray8> scaled(buf.scaled.data(), w, h);
     resize_linear_exact(image, scaled);
     buf.stride = p.stride;
     buf.plane = p.plane;
     // 64 entries of slack: the SIMD scanner loads up to 15 entries past the last window's corner.
     buf.data.resize(static_cast<std::size_t>(p.buffer));
-    std::uint32_t* sum = buf.data.data();
-    std::uint32_t* sq = p.source->kind == feature_kind::haar ? sum + p.plane : nullptr;
-    const std::ptrdiff_t s = p.stride;
-    std::fill(sum, sum + w + 1, 0u);
-    if (sq) std::fill(sq, sq + w + 1, 0u);
-    for (int y = 0; y < h; ++y) {
-        const gray8* src = scaled.row_ptr(y);
-        std::uint32_t* out = sum + (y + 1) * s;
-        const std::uint32_t* above = out - s;
-        out[0] = 0;
-        std::uint32_t run = 0;
-        if (sq) {
-            std::uint32_t* out_sq = sq + (y + 1) * s;
-            const std::uint32_t* above_sq = out_sq - s;
-            out_sq[0] = 0;
-            std::uint32_t run_sq = 0;
-            for (int x = 0; x < w; ++x) {
-                const std::uint32_t v = src[x];
-                run += v;
-                run_sq += v * v;
-                out[x + 1] = above[x + 1] + run;
-                out_sq[x + 1] = above_sq[x + 1] + run_sq;
-            }
-        } else {
-            for (int x = 0; x < w; ++x) {
-                run += src[x];
-                out[x + 1] = above[x + 1] + run;
-            }
-        }
-    }
-    if (p.tilted) {
-        image_view<std::uint32_t> tilted(sum + 2 * p.plane, w + 1, h + 1, s);
-        tilted_integral(image_view<const gray8>(scaled), tilted);
-    }
+    const auto plane = [&](std::ptrdiff_t k) {  // sum 0, squared sum 1, tilted sum 2
+        return image_view<std::uint32_t>(buf.data.data() + k * p.plane, w + 1, h + 1, p.stride);
+    };
+    const image_view<const gray8> source = scaled;
+    if (p.source.kind == feature_kind::haar) integral(source, plane(0), plane(1));
+    else integral(source, plane(0));
+    if (p.tilted) tilted_integral(source, plane(2));
     if (split) {
         buf.split.resize(static_cast<std::size_t>(p.buffer));
         // Only the rows this level uses, plus the scanner's slack, in every plane.
-        const std::ptrdiff_t half = p.split_half;
+        const std::ptrdiff_t half = p.split_half, s = p.stride;
         const std::ptrdiff_t used = (h + 1) * s + 64;
-        const std::ptrdiff_t count = p.source->kind == feature_kind::haar ? (p.tilted ? 3 : 2) : 1;
+        const std::ptrdiff_t count = p.source.kind == feature_kind::haar ? (p.tilted ? 3 : 2) : 1;
         for (std::ptrdiff_t k = 0; k < count; ++k) {
             const std::ptrdiff_t from = k * p.plane / 2, to = std::min(half, (k * p.plane + used) / 2 + 1);
             for (std::ptrdiff_t i = from; i < to; ++i) {
@@ -411,6 +438,13 @@ struct raw_list {
     std::vector<double> scores;
 };
 
+/// Appends the window at (x, y) of level l (in image coordinates) with its last stage sum.
+inline void accept(raw_list& out, const level& l, int x, int y, double sum) {
+    out.boxes.push_back({round_float(static_cast<float>(x) * l.factor), round_float(static_cast<float>(y) * l.factor),
+                         l.window.width, l.window.height});
+    out.scores.push_back(sum);
+}
+
 /// Scans rows [y0, y1) of a prepared level and appends the accepted windows, in OpenCV's order.
 inline void scan(const program& p, const planes& buf, const level& l, int y0, int y1, raw_list& out) {
     const std::uint32_t* base = buf.data.data();
@@ -420,141 +454,43 @@ inline void scan(const program& p, const planes& buf, const level& l, int y0, in
         const std::uint32_t* row = base + y * p.stride;
         for (int x = 0; x < l.working.width; x += l.step) {
             const int result = run(p, row + x, sum, flat);
-            if (result > 0) {
-                out.boxes.push_back({round_float(static_cast<float>(x) * l.factor), round_float(static_cast<float>(y) * l.factor),
-                                     l.window.width, l.window.height});
-                out.scores.push_back(sum);
-            }
+            if (result > 0) accept(out, l, x, y, sum);
             if (result == 0) x += l.step;
         }
     }
 }
 
-/// Stages [si, end) of a stump cascade at one window, from stump `first`, with the window's
-/// variance factor: true when all pass; `sum` receives the last stage sum.
-inline bool finish_stumps(const program& p, const std::uint32_t* w, float vnf, std::size_t si, std::size_t first, double& sum) {
-    const cascade& c = *p.source;
-    double t = 0;
-    for (; si < c.stages.size(); ++si) {
-        t = 0;
-        const int n = c.stages[si].tree_count;
-        if (c.kind == feature_kind::haar) {
-            const haar_stump* st = p.haar_stumps.data() + first;
-            for (int i = 0; i < n; ++i, ++st) {
-                const float v = haar_value(st->f, w) * vnf;
-                t += v < st->threshold ? st->left : st->right;
-            }
-        } else {
-            const lbp_stump* st = p.lbp_stumps.data() + first;
-            for (int i = 0; i < n; ++i, ++st) {
-                const int code = lbp_value(st->f, w);
-                t += (st->subset[code >> 5] & (1u << (code & 31))) ? st->left : st->right;
-            }
-        }
-        first += static_cast<std::size_t>(n);
-        if (t < p.stage_threshold[si]) return false;
-    }
-    sum = t;
-    return true;
-}
-
 #if VIGIL_SIMD_X86
-[[VIGIL_TARGET_AVX2]] inline __m256i box_sum(const __m256i* g, int a, int b, int c, int d) noexcept {
-    return _mm256_add_epi32(_mm256_sub_epi32(_mm256_sub_epi32(g[a], g[b]), g[c]), g[d]);
-}
-/// (v >= centre) ? value : 0, per lane.
-[[VIGIL_TARGET_AVX2]] inline __m256i code_bit(__m256i centre, __m256i v, int value) noexcept {
-    return _mm256_andnot_si256(_mm256_cmpgt_epi32(centre, v), _mm256_set1_epi32(value));
-}
-
-/// One stage over all eight lanes: the stage sums. `first` is the stage's first stump.
-[[VIGIL_TARGET_AVX2]] inline avx2::doubles stage_sums_avx2(const program& p, std::size_t si, const std::uint32_t* w, __m256 vnf,
-                                                std::size_t& first, bool split) noexcept {
-    using namespace avx2;
-    constexpr int step = 1;  // consecutive entries: step-1 planes, or step-2 planes split by parity
-    doubles t{_mm256_setzero_pd(), _mm256_setzero_pd()};
-    const int n = p.source->stages[si].tree_count;
-    if (p.source->kind == feature_kind::haar) {
-        const haar_stump* st = (split ? p.haar_split : p.haar_stumps).data() + first;
-        for (int i = 0; i < n; ++i, ++st) {
-            __m256 v = _mm256_mul_ps(_mm256_set1_ps(st->f.w[0]), _mm256_cvtepi32_ps(box(w, st->f.o[0], step)));
-            v = _mm256_add_ps(v, _mm256_mul_ps(_mm256_set1_ps(st->f.w[1]), _mm256_cvtepi32_ps(box(w, st->f.o[1], step))));
-            if (st->f.w[2] != 0.0f)
-                v = _mm256_add_ps(v, _mm256_mul_ps(_mm256_set1_ps(st->f.w[2]), _mm256_cvtepi32_ps(box(w, st->f.o[2], step))));
-            v = _mm256_mul_ps(v, vnf);
-            accumulate(t, _mm256_castps_si256(_mm256_cmp_ps(v, _mm256_set1_ps(st->threshold), _CMP_LT_OQ)), st->left, st->right);
-        }
-    } else {
-        const lbp_stump* st = (split ? p.lbp_split : p.lbp_stumps).data() + first;
-        for (int i = 0; i < n; ++i, ++st) {
-            __m256i g[16];
-            for (int k = 0; k < 16; ++k) g[k] = lanes(w, st->f.o[k], step);
-            const __m256i centre = box_sum(g, 5, 6, 9, 10);
-            __m256i code = _mm256_or_si256(_mm256_or_si256(code_bit(centre, box_sum(g, 0, 1, 4, 5), 128), code_bit(centre, box_sum(g, 1, 2, 5, 6), 64)),
-                                           _mm256_or_si256(code_bit(centre, box_sum(g, 2, 3, 6, 7), 32), code_bit(centre, box_sum(g, 6, 7, 10, 11), 16)));
-            code = _mm256_or_si256(code, _mm256_or_si256(_mm256_or_si256(code_bit(centre, box_sum(g, 10, 11, 14, 15), 8),
-                                                                         code_bit(centre, box_sum(g, 9, 10, 13, 14), 4)),
-                                                         _mm256_or_si256(code_bit(centre, box_sum(g, 8, 9, 12, 13), 2),
-                                                                         code_bit(centre, box_sum(g, 4, 5, 8, 9), 1))));
-            const __m256i subset = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(st->subset));
-            const __m256i word = _mm256_permutevar8x32_epi32(subset, _mm256_srli_epi32(code, 5));
-            const __m256i one = _mm256_set1_epi32(1);
-            const __m256i in = _mm256_and_si256(_mm256_srlv_epi32(word, _mm256_and_si256(code, _mm256_set1_epi32(31))), one);
-            accumulate(t, _mm256_cmpeq_epi32(in, one), st->left, st->right);
-        }
-    }
-    first += static_cast<std::size_t>(n);
-    return t;
-}
-
-/// scan() for stump cascades, eight positions per step (see detail/scan_avx2.hpp).
+/// scan() for stump cascades, eight positions per step: the same templates over the eight lanes
+/// of detail/scan_avx2.hpp. OpenCV's skip rule (the position after a window rejected by stage 0
+/// is not evaluated) is resolved lane by lane after stage 0; later stages run while any lane
+/// lives, the last one or few lanes one by one (same arithmetic, less work).
 [[VIGIL_TARGET_AVX2]] inline void scan_avx2(const program& p, const planes& buf, const level& l, int y0, int y1, raw_list& out) {
     using namespace avx2;
-    const cascade& c = *p.source;
-    const bool haar = c.kind == feature_kind::haar;
     const int step = l.step, width = l.working.width;
-    const std::size_t stages = c.stages.size();
+    const std::size_t stages = p.source.stages.size();
     const bool split = step == 2;
+    const stump_table& table = split ? p.split : p.plain;
     const std::uint32_t* base = split ? buf.split.data() : buf.data.data();
-    const std::int32_t* norm = split ? p.split_norm : p.norm;
-    const std::int32_t* norm_sq = split ? p.split_norm_sq : p.norm;
-    const std::ptrdiff_t sq_shift = split ? 0 : p.plane;
-    const __m256d area = _mm256_set1_pd(p.norm_area);
-    alignas(32) double final_sum[8];
+    double final_sum[8];
+    float factors[8];
     for (int y = y0; y < y1; y += step) {
         int x = 0;
         while (x < width) {
             const std::ptrdiff_t entry = y * p.stride + x;  // even when split (x and the stride are)
-            const std::uint32_t* w = base + (split ? entry / 2 : entry);
+            const eight_windows at{base + (split ? entry / 2 : entry)};
             const int count = std::min(8, (width - x + step - 1) / step);
             const unsigned valid = (1u << count) - 1u;
-            __m256 vnf = _mm256_set1_ps(1.f);
+            f32x8 nf{_mm256_set1_ps(1.f)};
             unsigned var_ok = valid;
-            if (haar) {
-                const __m256i sum = box(w, norm, 1);
-                const __m256i sq = box(w + sq_shift, norm_sq, 1);
-                const __m256d s_lo = _mm256_cvtepi32_pd(_mm256_castsi256_si128(sum));
-                const __m256d s_hi = _mm256_cvtepi32_pd(_mm256_extracti128_si256(sum, 1));
-                const __m256d q_lo = uint_to_double(_mm256_castsi256_si128(sq));
-                const __m256d q_hi = uint_to_double(_mm256_extracti128_si256(sq, 1));
-                const __m256d nf_lo = _mm256_sub_pd(_mm256_mul_pd(area, q_lo), _mm256_mul_pd(s_lo, s_lo));
-                const __m256d nf_hi = _mm256_sub_pd(_mm256_mul_pd(area, q_hi), _mm256_mul_pd(s_hi, s_hi));
-                const __m256d zero = _mm256_setzero_pd();
-                const unsigned positive = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(nf_lo, zero, _CMP_GT_OQ))) |
-                                          (static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(nf_hi, zero, _CMP_GT_OQ))) << 4);
-                const __m256d one = _mm256_set1_pd(1.0);
-                const __m128 f_lo = _mm256_cvtpd_ps(_mm256_div_pd(one, _mm256_sqrt_pd(_mm256_max_pd(nf_lo, zero))));
-                const __m128 f_hi = _mm256_cvtpd_ps(_mm256_div_pd(one, _mm256_sqrt_pd(_mm256_max_pd(nf_hi, zero))));
-                vnf = _mm256_set_m128(f_hi, f_lo);
-                const __m256d tenth = _mm256_set1_pd(1e-1);
-                const unsigned small =
-                    static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_mul_pd(area, _mm256_cvtps_pd(f_lo)), tenth, _CMP_LT_OQ))) |
-                    (static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_mul_pd(area, _mm256_cvtps_pd(f_hi)), tenth, _CMP_LT_OQ))) << 4);
-                var_ok = valid & positive & small;
+            if (p.source.kind == feature_kind::haar) {
+                const auto [factor, passed] = variance_normalisation(p, at, table.norm, table.norm_sq);
+                nf = factor;
+                var_ok = valid & passed;
             }
             std::size_t first = 0;
-            avx2::doubles t = stage_sums_avx2(p, 0, w, vnf, first, split);
-            const unsigned rejected0 = below(t, p.stage_threshold[0]);
+            f64x8 t = stump_stage_sum(p, table, 0, first, at, nf);
+            const unsigned rejected0 = t < p.stage_threshold[0];
             // OpenCV's order: a window rejected by stage 0 makes the next position skipped.
             unsigned alive = 0;
             bool evaluate = true;
@@ -564,66 +500,43 @@ inline bool finish_stumps(const program& p, const std::uint32_t* w, float vnf, s
                     continue;
                 }
                 const unsigned bitk = 1u << k;
-                if (!(var_ok & bitk)) evaluate = true;       // variance test failed: result -1
-                else if (rejected0 & bitk) evaluate = false; // result 0: skip the next position
+                if (!(var_ok & bitk)) evaluate = true;        // variance test failed: result -1
+                else if (rejected0 & bitk) evaluate = false;  // result 0: skip the next position
                 else alive |= bitk;
-            }
-            if (stages == 1) {
-                _mm256_store_pd(final_sum, t.lo);
-                _mm256_store_pd(final_sum + 4, t.hi);
             }
             for (std::size_t si = 1; si < stages && alive; ++si) {
                 if (__builtin_popcount(alive) <= 1) {
-                    // Few lanes left: finish them one by one (same arithmetic, less work).
-                    alignas(32) float factors[8];
-                    _mm256_store_ps(factors, vnf);
+                    store(nf, factors);
                     for (int k = 0; k < count; ++k)
                         if (alive & (1u << k)) {
-                            const std::uint32_t* wk = buf.data.data() + y * p.stride + x + k * step;
-                            if (!finish_stumps(p, wk, factors[k], si, first, final_sum[k])) alive &= ~(1u << k);
+                            const one_window one{buf.data.data() + y * p.stride + x + k * step};
+                            if (run_stumps(p, one, factors[k], si, first, final_sum[k]) < stages) alive &= ~(1u << k);
                         }
                     break;
                 }
-                t = stage_sums_avx2(p, si, w, vnf, first, split);
-                alive &= ~below(t, p.stage_threshold[si]);
-                if (si + 1 == stages) {
-                    _mm256_store_pd(final_sum, t.lo);
-                    _mm256_store_pd(final_sum + 4, t.hi);
-                }
+                t = stump_stage_sum(p, table, si, first, at, nf);
+                alive &= ~(t < p.stage_threshold[si]);
+                if (si + 1 == stages) store(t, final_sum);
             }
+            if (stages == 1) store(t, final_sum);
             for (int k = 0; alive && k < count; ++k)
-                if (alive & (1u << k)) {
-                    const int xk = x + k * step;
-                    out.boxes.push_back({round_float(static_cast<float>(xk) * l.factor), round_float(static_cast<float>(y) * l.factor),
-                                         l.window.width, l.window.height});
-                    out.scores.push_back(final_sum[k]);
-                }
+                if (alive & (1u << k)) accept(out, l, x + k * step, y, final_sum[k]);
             x += count * step + (evaluate ? 0 : step);
         }
     }
 }
 #endif
 
-/// True when the SIMD scanner will run this level from parity-split planes.
-inline bool use_split(const program& p, const level& l, bool simd) {
+/// The scanner for this level: the AVX2 one when `avx2` (a stump cascade on a CPU with AVX2).
+inline void scan_rows(const program& p, const planes& buf, const level& l, raw_list& out, bool avx2) {
 #if VIGIL_SIMD_X86
-    return simd && p.stumps && l.step == 2 && cpu_has_avx2();
-#else
-    (void)p, (void)l, (void)simd;
-    return false;
+    if (avx2) return scan_avx2(p, buf, l, 0, l.working.height, out);
 #endif
+    (void)avx2;
+    scan(p, buf, l, 0, l.working.height, out);
 }
 
-/// The scanner for this cascade and CPU.
-inline void scan_rows(const program& p, const planes& buf, const level& l, int y0, int y1, raw_list& out, bool simd) {
-#if VIGIL_SIMD_X86
-    if (simd && p.stumps && cpu_has_avx2()) return scan_avx2(p, buf, l, y0, y1, out);
-#endif
-    (void)simd;
-    scan(p, buf, l, y0, y1, out);
-}
-
-inline image_view<const gray8> checked_input(const cascade& c, image_view<const gray8> image, const detect_params& p) {
+inline image_view<const gray8> checked_input(const cascade_view& c, image_view<const gray8> image, const detect_params& p) {
     if (c.empty()) fail("detect: the cascade is empty");
     require_non_empty(image, "detect");
     if (!(p.scale_factor > 1.0)) fail("detect: scale_factor must be > 1, got " + std::to_string(p.scale_factor));
@@ -639,19 +552,22 @@ inline image_view<const gray8> checked_input(const cascade& c, image_view<const 
 }
 
 /// All raw windows (before grouping) in OpenCV's single-threaded order: level by level, row by row.
-inline raw_list raw_windows(const cascade& c, image_view<const gray8> image, const detect_params& params) {
+inline raw_list raw_windows(const cascade_view& c, image_view<const gray8> image, const detect_params& params) {
     const std::vector<level> levels = pyramid(c.window, image.size(), params);
     raw_list out;
     if (levels.empty()) return out;
     const std::ptrdiff_t stride = (levels.front().size.width + 2) & ~std::ptrdiff_t{1};  // even (split planes)
     const std::ptrdiff_t plane = stride * (levels.front().size.height + 1);
     const program prog = compile(c, stride, plane);
+    // The CPU is asked once per call: the AVX2 scanner runs stump cascades where the CPU has AVX2,
+    // at step 2 from planes split by column parity.
+    const bool avx2 = params.simd && prog.stumps && cpu_has_avx2();
     int threads = params.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : params.threads;
     if (threads <= 1) {
         planes buf;
         for (const auto& l : levels) {
-            prepare(prog, image, l, buf, use_split(prog, l, params.simd));
-            scan_rows(prog, buf, l, 0, l.working.height, out, params.simd);
+            prepare(prog, image, l, buf, avx2 && l.step == 2);
+            scan_rows(prog, buf, l, out, avx2);
         }
         return out;
     }
@@ -671,8 +587,8 @@ inline raw_list raw_windows(const cascade& c, image_view<const gray8> image, con
         planes buf;
         for (std::size_t t = next++; t < order.size(); t = next++) {
             const level& l = levels[order[t]];
-            prepare(prog, image, l, buf, use_split(prog, l, params.simd));
-            scan_rows(prog, buf, l, 0, l.working.height, found[order[t]], params.simd);
+            prepare(prog, image, l, buf, avx2 && l.step == 2);
+            scan_rows(prog, buf, l, found[order[t]], avx2);
         }
     };
     std::vector<std::thread> pool;
@@ -695,8 +611,9 @@ inline raw_list raw_windows(const cascade& c, image_view<const gray8> image, con
 /// the image (or ROI). A window larger than the image (or max_size
 /// smaller than the cascade window) gives an empty result. Throws vigil::error for an empty image
 /// or cascade, scale_factor <= 1, negative sizes or threads, or an ROI outside the image.
-/// const and stateless: safe to call from many threads on one cascade.
-[[nodiscard]] inline std::vector<detection> detect(const cascade& c, image_view<const gray8> image,
+/// const and stateless: safe to call from many threads on one cascade. Takes a loaded `cascade`
+/// or a cascade_view (a compiled-in cascade, tools/cascade_to_header) alike.
+[[nodiscard]] inline std::vector<detection> detect(const cascade_view& c, image_view<const gray8> image,
                                                    const detect_params& params = {}) {
     const image_view<const gray8> view = detail::cascade_engine::checked_input(c, image, params);
     const auto raw = detail::cascade_engine::raw_windows(c, view, params);
@@ -714,7 +631,7 @@ inline raw_list raw_windows(const cascade& c, image_view<const gray8> image, con
 /// The cascade at one window position of `image` at scale 1 (ROC curves, Sect. 5.5): computes
 /// the integral of the window's neighbourhood and evaluates every stage up to the rejecting one.
 /// Throws vigil::error when the window does not fit inside the image.
-[[nodiscard]] inline window_result evaluate_window(const cascade& c, image_view<const gray8> image, point<int> at) {
+[[nodiscard]] inline window_result evaluate_window(const cascade_view& c, image_view<const gray8> image, point<int> at) {
     if (c.empty()) fail("evaluate_window: the cascade is empty");
     const rect<int> win{at.x, at.y, c.window.width, c.window.height};
     require_inside(win, image.bounds(), "evaluate_window");

@@ -5,8 +5,10 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 
 #include "vigil/core/config.hpp"
+#include "vigil/core/detail/simd.hpp"
 #include "vigil/core/geometry.hpp"
 #include "vigil/core/image_view.hpp"
 #include "vigil/core/integral.hpp"
@@ -83,19 +85,60 @@ inline constexpr haar_shape tilted_edge{{2, 1}, {{{{0, 0, 2, 1}, -1.f}, {{1, 1, 
     return f;
 }
 
+// ---- the arithmetic of the feature values, written once ----------------------------------------
+// Shared by feature_value and lbp_code below and by the cascade engine (vigil/haar/detect.hpp),
+// whose scalar path instantiates these templates with plain numbers for one window and whose AVX2
+// path with eight-lane types for eight windows at once (detail/scan_avx2.hpp, where haar_term,
+// lbp_bit, + and | are overloaded for the lanes). Same operations in the same order: bit-identical.
+namespace detail {
+
+/// One term w * S of Eq. 4.14: the box sum converted to float, times the weight, rounded to float
+/// on its own (unfused: OpenCV's binary computes each product with mulss before adding it).
+template <class Sum>
+    requires std::is_arithmetic_v<Sum>
+[[nodiscard, gnu::always_inline]] constexpr float haar_term(float weight, Sum box) noexcept {
+    return unfused(weight * static_cast<float>(box));
+}
+
+/// Eq. 4.14 as OpenCV's HaarEvaluator::OptFeature::calc computes it, in float:
+/// (w0 S0 + w1 S1) + w2 S2, the third term only when w2 != 0. `box(i)` is the sum over rectangle i.
+template <class BoxSum>
+[[nodiscard, gnu::always_inline]] constexpr auto haar_feature_value(const float (&weight)[3], BoxSum&& box) {
+    auto v = haar_term(weight[0], box(0)) + haar_term(weight[1], box(1));
+    if (weight[2] != 0.0f) v = v + haar_term(weight[2], box(2));
+    return v;
+}
+
+/// One bit of an LBP code: `bit` where the comparison holds, else 0.
+[[nodiscard, gnu::always_inline]] constexpr int lbp_bit(bool set, int bit) noexcept { return set ? bit : 0; }
+
+/// The 8-bit code of Zhang's multi-block LBP as OpenCV's LBPEvaluator::OptFeature::calc computes
+/// it: bits 7..0 for the blocks top-left, top, top-right, right, bottom-right, bottom, bottom-left
+/// and left of the 3x3 grid, each set when that block's sum is >= the centre block's.
+/// `block(i, j)` is the sum over the block in column i, row j.
+template <class BlockSum>
+[[nodiscard, gnu::always_inline]] constexpr auto lbp_feature_code(BlockSum&& block) {
+    const auto c = block(1, 1);
+    return lbp_bit(block(0, 0) >= c, 128) | lbp_bit(block(1, 0) >= c, 64) | lbp_bit(block(2, 0) >= c, 32) |
+           lbp_bit(block(2, 1) >= c, 16) | lbp_bit(block(2, 2) >= c, 8) | lbp_bit(block(1, 2) >= c, 4) |
+           lbp_bit(block(0, 2) >= c, 2) | lbp_bit(block(0, 1) >= c, 1);
+}
+
+}  // namespace detail
+
 /// Eq. 4.14: the feature value at offset `at` from the integral images (sum for upright features,
 /// tilted for tilted ones; both as computed by vigil/core/integral.hpp). Accumulated in float in
 /// OpenCV's order: w0*S0 + w1*S1, then + w2*S2 when a third rectangle is present.
 template <class Sum>
 [[nodiscard]] constexpr float feature_value(const haar_feature& f, image_view<const Sum> integral, point<int> at = {}) {
-    float v = 0;
-    for (int i = 0; i < f.count; ++i) {
-        const auto& wr = f.rects[static_cast<std::size_t>(i)];
-        const rect<int> r{wr.box.x + at.x, wr.box.y + at.y, wr.box.width, wr.box.height};
-        const auto s = static_cast<float>(f.tilted ? tilted_rect_sum(integral, r) : rect_sum(integral, r));
-        v = i == 0 ? wr.weight * s : v + wr.weight * s;
-    }
-    return v;
+    const auto weight = [&](int i) { return i < f.count ? f.rects[static_cast<std::size_t>(i)].weight : 0.0f; };
+    const float weights[3] = {weight(0), weight(1), weight(2)};
+    return detail::haar_feature_value(weights, [&](int i) {
+        if (i >= f.count) return Sum{};  // a missing rectangle adds 0 * 0
+        const auto& b = f.rects[static_cast<std::size_t>(i)].box;
+        const rect<int> r{b.x + at.x, b.y + at.y, b.width, b.height};
+        return f.tilted ? tilted_rect_sum(integral, r) : rect_sum(integral, r);
+    });
 }
 
 /// The LBP code of Zhang's multi-block LBP as OpenCV computes it: bit 7..0 for the blocks
@@ -103,14 +146,10 @@ template <class Sum>
 /// block's sum is >= the centre block's.
 template <class Sum>
 [[nodiscard]] constexpr int lbp_code(const lbp_feature& f, image_view<const Sum> integral, point<int> at = {}) {
-    const auto block = [&](int i, int j) {
+    return detail::lbp_feature_code([&](int i, int j) {
         return rect_sum(integral, {at.x + f.block.x + i * f.block.width, at.y + f.block.y + j * f.block.height,
                                    f.block.width, f.block.height});
-    };
-    const auto c = block(1, 1);
-    return (block(0, 0) >= c ? 128 : 0) | (block(1, 0) >= c ? 64 : 0) | (block(2, 0) >= c ? 32 : 0) |
-           (block(2, 1) >= c ? 16 : 0) | (block(2, 2) >= c ? 8 : 0) | (block(1, 2) >= c ? 4 : 0) |
-           (block(0, 2) >= c ? 2 : 0) | (block(0, 1) >= c ? 1 : 0);
+    });
 }
 
 /// Eq. 4.15, the match function: +1 when V >= parity * threshold, else -1 (parity is +1 or -1).
