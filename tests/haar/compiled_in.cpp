@@ -21,19 +21,31 @@
 #include <opencv2/objdetect.hpp>
 #endif
 
-// Every heap allocation of the test program is counted here (the replaceable global operator new;
-// the array and sized forms of the library call these). Not inlined: g++ would otherwise see
-// free() applied to what it takes for the built-in operator new (-Wmismatched-new-delete).
+// Every heap allocation of the test program is counted here: the replaceable global operator new
+// in all its forms, the matching deletes with them (so that no sanitizer runtime pairs one of
+// ours with one of its own). Not inlined: g++ would otherwise see free() applied to what it takes
+// for the built-in operator new (-Wmismatched-new-delete).
 namespace {
 std::atomic<long> heap_allocations{0};
-}
-[[gnu::noinline]] void* operator new(std::size_t size) {
+void* counted_malloc(std::size_t size) noexcept {
     ++heap_allocations;
-    if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+    return std::malloc(size == 0 ? 1 : size);
+}
+void* counted_or_throw(std::size_t size) {
+    if (void* p = counted_malloc(size)) return p;
     throw std::bad_alloc();
 }
+}  // namespace
+[[gnu::noinline]] void* operator new(std::size_t size) { return counted_or_throw(size); }
+[[gnu::noinline]] void* operator new[](std::size_t size) { return counted_or_throw(size); }
+[[gnu::noinline]] void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return counted_malloc(size); }
+[[gnu::noinline]] void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return counted_malloc(size); }
 [[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 #if VIGIL_HAVE_COMPILED_CASCADE && VIGIL_HAVE_OPENCV
 namespace {
