@@ -19,6 +19,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include "cascade_photo.hpp"
+
 namespace {
 
 using boxes = std::vector<std::array<int, 5>>;
@@ -61,14 +63,9 @@ struct bench_case {
 int main(int argc, char** argv) {
     const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
     const std::string data = VIGIL_DATA_DEFAULT;
-    const std::string photo = argc > 2 ? argv[2] : data + "/dlib_faces_landmarks/2008_002470.jpg";
-    const cv::Mat grey = cv::imread(photo, cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) {
-        std::printf("SKIPPED: cannot read %s\n", photo.c_str());
-        return 0;
-    }
-    cv::Mat vga;
-    cv::resize(grey, vga, cv::Size(640, 480), 0, 0, cv::INTER_LINEAR);
+    const std::string photo = argc > 2 ? argv[2] : vigil_test::cascade_photo_path(data);
+    const cv::Mat vga = vigil_test::vga_grey(photo);
+    if (vga.empty()) return 0;
     // A 200x200 crop around the largest face OpenCV finds, for the eye cascade.
     cv::Mat crop;
     {

@@ -19,6 +19,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include "cascade_photo.hpp"
+
 int main(int argc, char** argv) {
     if (argc < 2) {
         std::fprintf(stderr, "usage: detect_once <cascade.xml> [scale_factor] [min_size] [simd|scalar|opencv] [photo]\n");
@@ -28,14 +30,9 @@ int main(int argc, char** argv) {
     const double scale_factor = argc > 2 ? std::atof(argv[2]) : 1.1;
     const int min_size = argc > 3 ? std::atoi(argv[3]) : 24;
     const std::string path = argc > 4 ? argv[4] : "simd";
-    const std::string photo = argc > 5 ? argv[5] : data + "/dlib_faces_landmarks/2008_002470.jpg";
-    const cv::Mat grey = cv::imread(photo, cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) {
-        std::printf("SKIPPED: cannot read %s\n", photo.c_str());
-        return 0;
-    }
-    cv::Mat vga;
-    cv::resize(grey, vga, cv::Size(640, 480), 0, 0, cv::INTER_LINEAR);
+    const std::string photo = argc > 5 ? argv[5] : vigil_test::cascade_photo_path(data);
+    const cv::Mat vga = vigil_test::vga_grey(photo);
+    if (vga.empty()) return 0;
     cv::setNumThreads(1);
     std::vector<cv::Rect> boxes;
     if (path == "opencv") {
