@@ -378,11 +378,11 @@ void integral_sum_sqsum(image_view<const Src> src, image_view<Sum> sum, image_vi
         for (int x = 0; x < w; ++x) {
             const auto v = s[x];
             out[x + 1] = run += static_cast<Sum>(v);
-            row_squares[x + 1] = run_sq += static_cast<row_acc>(v) * static_cast<row_acc>(v);
+            row_squares[static_cast<std::size_t>(x) + 1] = run_sq += static_cast<row_acc>(v) * static_cast<row_acc>(v);
         }
         for (int x = 1; x <= w; ++x) {
             out[x] += above[x];
-            out_sq[x] = above_sq[x] + static_cast<SqSum>(row_squares[x]);
+            out_sq[x] = above_sq[x] + static_cast<SqSum>(row_squares[static_cast<std::size_t>(x)]);
         }
     }
 }
