@@ -102,6 +102,33 @@ TEST_CASE("detect: 1, 2 and 8 threads, repeated and reordered calls give the sam
     CHECK(sorted(detect(f.ours, view_of(f.grey), p)) == sorted(r, n));
 }
 
+TEST_CASE("detect: the scalar path, for trees and LBP stumps, as OpenCV") {
+    // Trees of more than one node run on the scalar path only (haarcascade_eye_tree_eyeglasses:
+    // two or three nodes a tree); with simd = false the LBP stumps take the scalar path too.
+    const auto& f = data();
+    if (!f.ok) return;
+    cv::setNumThreads(1);
+    for (const char* file : {"opencv_cascades/haarcascades/haarcascade_eye_tree_eyeglasses.xml",
+                             "opencv_cascades/lbpcascades/lbpcascade_frontalface_improved.xml"}) {
+        const auto xml = vigil_test::data_file(file);
+        if (!xml) continue;
+        const cascade ours = load_cascade(xml->string());
+        cv::CascadeClassifier theirs(xml->string());
+        for (const int neighbours : {0, 3}) {
+            detect_params p;
+            p.min_neighbors = neighbours;
+            p.simd = false;
+            std::vector<cv::Rect> r;
+            std::vector<int> n;
+            theirs.detectMultiScale(f.grey, r, n, 1.1, neighbours, 0);
+            INFO(file << " min_neighbors " << neighbours);
+            const auto found = detect(ours, view_of(f.grey), p);
+            CHECK(sorted(found) == sorted(r, n));
+            CHECK_FALSE(found.empty());
+        }
+    }
+}
+
 TEST_CASE("detect: ROI, min_size and max_size as OpenCV on the same crop") {
     const auto& f = data();
     if (!f.ok) return;

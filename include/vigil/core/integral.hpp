@@ -96,20 +96,20 @@ inline constexpr bool is_32bit_sum = std::is_same_v<T, std::int32_t> || std::is_
 /// Where the vector kernels keep a row's running sum of squares: int32 for a double squared sum
 /// (exact while the row is at most integral_avx2_max_width pixels wide), uint32 for a uint32 one.
 template <class SqSum>
-using row_squares = std::conditional_t<std::is_same_v<SqSum, double>, std::int32_t, std::uint32_t>;
+using row_prefix_t = std::conditional_t<std::is_same_v<SqSum, double>, std::int32_t, std::uint32_t>;
 
 /// Columns [x, end) of a row of the 8-bit row kernels, one at a time, continuing the row totals
 /// `run` (and `run_sq`): the kernels' scalar head and tail.
 template <bool Squares, class Sum, class SqSum>
 inline void integral_row_u8_scalar(const std::uint8_t* s, int x, int end, const Sum* above, Sum* out,
                                    const SqSum* above_sq, SqSum* out_sq, Sum& run,
-                                   row_squares<SqSum>& run_sq) noexcept {
+                                   row_prefix_t<SqSum>& run_sq) noexcept {
     for (; x < end; ++x) {
         const std::int32_t v = s[x];
         run += static_cast<Sum>(v);
         out[x + 1] = above[x + 1] + run;
         if constexpr (Squares) {
-            run_sq += static_cast<row_squares<SqSum>>(v * v);
+            run_sq += static_cast<row_prefix_t<SqSum>>(v * v);
             out_sq[x + 1] = above_sq[x + 1] + static_cast<SqSum>(run_sq);
         }
     }
@@ -132,7 +132,7 @@ template <bool Squares, class Sum, class SqSum>
     // A scalar head up to the first 32-byte aligned output, so that the vector stores do not
     // straddle cache lines (rows of vigil::image are 64-byte aligned: both outputs align).
     Sum run = 0;
-    row_squares<SqSum> run_sq = 0;
+    row_prefix_t<SqSum> run_sq = 0;
     int x = std::min(w, static_cast<int>(((32 - (reinterpret_cast<std::uintptr_t>(out + 1) & 31)) & 31) / 4));
     integral_row_u8_scalar<Squares>(s, 0, x, above, out, above_sq, out_sq, run, run_sq);
     __m256i carry = _mm256_set1_epi32(static_cast<int>(run)), carry_sq = _mm256_set1_epi32(static_cast<int>(run_sq));
@@ -195,7 +195,7 @@ template <bool Squares, class Sum, class SqSum>
         }
     }
     run = static_cast<Sum>(_mm256_cvtsi256_si32(carry));
-    run_sq = static_cast<row_squares<SqSum>>(_mm256_cvtsi256_si32(carry_sq));
+    run_sq = static_cast<row_prefix_t<SqSum>>(_mm256_cvtsi256_si32(carry_sq));
     integral_row_u8_scalar<Squares>(s, x, w, above, out, above_sq, out_sq, run, run_sq);
 }
 
