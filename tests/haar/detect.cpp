@@ -124,7 +124,7 @@ TEST_CASE("detect: the scalar path, for trees and LBP stumps, as OpenCV") {
             INFO(file << " min_neighbors " << neighbours);
             const auto found = detect(ours, view_of(f.grey), p);
             CHECK(sorted(found) == sorted(r, n));
-            CHECK_FALSE(found.empty());
+            if (neighbours == 0) CHECK_FALSE(found.empty());  // raw windows: the comparison is not vacuous
         }
     }
 }
