@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <vector>
 #include <vigil/haar.hpp>
 
@@ -72,9 +73,12 @@ int main(int argc, char** argv) {
         cv::CascadeClassifier face(data + "/opencv_cascades/haarcascades/haarcascade_frontalface_default.xml");
         std::vector<cv::Rect> f;
         face.detectMultiScale(vga, f, 1.1, 3, 0, cv::Size(60, 60));
-        cv::Rect best(220, 140, 200, 200);
+        // The largest (ties: the top-left one), not the last found: OpenCV's threads order the list
+        // differently from run to run, and the eye case then measured another crop.
+        cv::Rect best;
         for (const auto& r : f)
-            if (r.area() > 0 && r.width >= 60) best = r;
+            if (r.width >= 60 && std::make_tuple(r.area(), -r.y, -r.x) > std::make_tuple(best.area(), -best.y, -best.x)) best = r;
+        if (best.area() == 0) best = cv::Rect(220, 140, 200, 200);
         const int cx = std::clamp(best.x + best.width / 2 - 100, 0, vga.cols - 200);
         const int cy = std::clamp(best.y + best.height / 2 - 100, 0, vga.rows - 200);
         cv::resize(vga(cv::Rect(cx, cy, std::min(200, best.width + 40), std::min(200, best.height + 40))), crop, cv::Size(200, 200));
