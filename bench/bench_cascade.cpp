@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <vector>
 #include <vigil/haar.hpp>
 
@@ -18,6 +19,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
+
+#include "cascade_photo.hpp"
 
 namespace {
 
@@ -61,23 +64,21 @@ struct bench_case {
 int main(int argc, char** argv) {
     const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
     const std::string data = VIGIL_DATA_DEFAULT;
-    const std::string photo = argc > 2 ? argv[2] : data + "/dlib_faces_landmarks/2008_002470.jpg";
-    const cv::Mat grey = cv::imread(photo, cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) {
-        std::printf("SKIPPED: cannot read %s\n", photo.c_str());
-        return 0;
-    }
-    cv::Mat vga;
-    cv::resize(grey, vga, cv::Size(640, 480), 0, 0, cv::INTER_LINEAR);
+    const std::string photo = argc > 2 ? argv[2] : vigil_test::cascade_photo_path(data);
+    const cv::Mat vga = vigil_test::vga_grey(photo);
+    if (vga.empty()) return 0;
     // A 200x200 crop around the largest face OpenCV finds, for the eye cascade.
     cv::Mat crop;
     {
         cv::CascadeClassifier face(data + "/opencv_cascades/haarcascades/haarcascade_frontalface_default.xml");
         std::vector<cv::Rect> f;
         face.detectMultiScale(vga, f, 1.1, 3, 0, cv::Size(60, 60));
-        cv::Rect best(220, 140, 200, 200);
+        // The largest (ties: the top-left one), not the last found: OpenCV's threads order the list
+        // differently from run to run, and the eye case then measured another crop.
+        cv::Rect best;
         for (const auto& r : f)
-            if (r.area() > 0 && r.width >= 60) best = r;
+            if (r.width >= 60 && std::make_tuple(r.area(), -r.y, -r.x) > std::make_tuple(best.area(), -best.y, -best.x)) best = r;
+        if (best.area() == 0) best = cv::Rect(220, 140, 200, 200);
         const int cx = std::clamp(best.x + best.width / 2 - 100, 0, vga.cols - 200);
         const int cy = std::clamp(best.y + best.height / 2 - 100, 0, vga.rows - 200);
         cv::resize(vga(cv::Rect(cx, cy, std::min(200, best.width + 40), std::min(200, best.height + 40))), crop, cv::Size(200, 200));
