@@ -176,8 +176,8 @@ TEST_CASE("padded rows: rect_sum, tilted_rect_sum and integral_image read padded
 TEST_CASE("padded rows: resize_linear and resize_linear_exact on every kernel set", "[padded]") {
     using detail::resize_kernel;
     std::vector<resize_kernel> kernels{resize_kernel::portable};
-    if (VIGIL_X86_SSE2) kernels.push_back(resize_kernel::sse2);
-    if (VIGIL_X86_SSE2 && detail::cpu_has_avx2()) kernels.push_back(resize_kernel::avx2);
+    if (VIGIL_SIMD_X86) kernels.push_back(resize_kernel::sse2);
+    if (VIGIL_SIMD_X86 && detail::cpu_has_avx2()) kernels.push_back(resize_kernel::avx2);
     const auto src = random_grey(colour_width, 40, 18);
     // Down, the exact 2:1 box path, the same-size copy, and up.
     for (const extent<int> to : {extent<int>{grey_width, 17}, extent<int>{50, 20}, extent<int>{101, 40}, extent<int>{150, 61}})
