@@ -22,7 +22,7 @@ target_compile_features(vigil INTERFACE cxx_std_20)
 target_sources(vigil INTERFACE FILE_SET HEADERS BASE_DIRS "${PROJECT_SOURCE_DIR}/include" FILES ${VIGIL_HEADERS})
 
 # Optional back ends, as separate targets so that nobody gets a dependency they did not ask for:
-#   vigil::eigen  the headers that do linear algebra (Kalman, PCA, EPnP, GMM, homography)
+#   vigil::eigen  the headers that use Eigen (learn/gmm.hpp)
 #   vigil::io     vigil/io/image_file.hpp, which compiles stb_image into the including program
 include(cmake/vigil_backends.cmake)
 

@@ -25,10 +25,9 @@
 // Degenerate input never gives undefined behaviour: solve_epnp throws vigil::error, try_solve_epnp
 // returns nothing and says why (pnp_failure). See docs/pnp.md for the table of cases.
 //
-// Needs Eigen (eigen-decomposition, SVD, QR).
+// Needs nothing beyond the standard library: the eigen-decomposition, QR and SVD are vigil's own
+// (geometry/detail/decompositions.hpp, which says why), so the header compiles in about a second.
 #pragma once
-
-#include <Eigen/Dense>
 
 #include <algorithm>
 #include <array>
@@ -39,12 +38,12 @@
 #include <span>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
 #include "vigil/core/geometry.hpp"
 #include "vigil/geometry/camera.hpp"
+#include "vigil/geometry/detail/decompositions.hpp"
 #include "vigil/geometry/matrix.hpp"
 
 namespace vigil::inline VIGIL_ABI {
@@ -132,9 +131,20 @@ struct reprojection_summary {
 
 namespace detail::epnp {
 
+namespace dec = detail::decompositions;
+
 [[nodiscard]] inline std::array<double, 2> image_xy(const vec2& p) noexcept { return {p[0], p[1]}; }
 [[nodiscard]] inline std::array<double, 2> image_xy(const point<double>& p) noexcept { return {p.x, p.y}; }
-[[nodiscard]] inline Eigen::Vector3d to_eigen(const vec3& p) noexcept { return {p[0], p[1], p[2]}; }
+
+template <std::size_t R, std::size_t C>
+[[nodiscard]] bool all_finite(const fixed_matrix<double, R, C>& m) noexcept {
+    return std::all_of(m.values.begin(), m.values.end(), [](double v) { return std::isfinite(v); });
+}
+/// Elements first..first+2 of v as a 3-vector (a control point inside the 3C-vector of all).
+template <std::size_t N>
+[[nodiscard]] vec3 segment3(const fixed_vector<double, N>& v, std::size_t first) noexcept {
+    return {{v[first], v[first + 1], v[first + 2]}};
+}
 
 struct failure_report {
     pnp_failure code = pnp_failure::none;
@@ -149,25 +159,25 @@ struct failure_report {
 /// The object points' frame: centroid, principal axes (largest variance first), the control-point
 /// distances k_i = sqrt(lambda_i / n) and the scatter matrix S = sum (Pw - c)(Pw - c)^T.
 struct object_frame {
-    Eigen::Vector3d centroid;
-    std::array<Eigen::Vector3d, 3> axes;
+    vec3 centroid{};
+    std::array<vec3, 3> axes{};
     std::array<double, 3> scale{};
-    Eigen::Matrix3d scatter;
+    mat3 scatter{};
 };
 
 template <class ImagePoint>
 [[nodiscard]] reprojection_summary reproject(std::span<const vec3> object, std::span<const ImagePoint> image,
-                                             const intrinsics& k, const Eigen::Matrix3d& r, const Eigen::Vector3d& t) {
+                                             const intrinsics& k, const mat3& r, const vec3& t) {
     reprojection_summary s;
     double sum = 0, sum2 = 0;
     std::size_t front = 0;
     for (std::size_t i = 0; i < object.size(); ++i) {
-        const Eigen::Vector3d pc = r * to_eigen(object[i]) + t;
-        if (!(pc.z() > 0)) {
+        const vec3 pc = r * object[i] + t;
+        if (!(pc[2] > 0)) {
             ++s.behind_camera;
             continue;
         }
-        const double x = pc.x() / pc.z(), y = pc.y() / pc.z();
+        const double x = pc[0] / pc[2], y = pc[1] / pc[2];
         const auto [u, v] = image_xy(image[i]);
         const double du = k.fx * x + k.skew * y + k.cx - u, dv = k.fy * y + k.cy - v;
         const double d2 = du * du + dv * dv, d = std::sqrt(d2);
@@ -184,18 +194,17 @@ template <class ImagePoint>
 }
 
 /// EPnP with C control points: C = 4 (general position) or C = 3 (planar). `frame` holds the PCA.
-template <int C, class ImagePoint>
+template <std::size_t C, class ImagePoint>
 bool solve_with_control_points(std::span<const vec3> object, std::span<const ImagePoint> image, const intrinsics& k,
                                const object_frame& frame, const epnp_options& options, pnp_result& out,
                                failure_report& why) {
     static_assert(C == 3 || C == 4);
-    constexpr int dim = 3 * C;                // unknowns: C control points in the camera frame
-    constexpr int pairs = C * (C - 1) / 2;    // distance constraints |cc_i - cc_j| = |cw_i - cw_j|
-    constexpr int alpha_pairs = C * (C + 1) / 2;
-    using matrix_d = Eigen::Matrix<double, dim, dim>;
-    using vector_d = Eigen::Matrix<double, dim, 1>;
-    using betas = Eigen::Matrix<double, C, 1>;
-    using vector_p = Eigen::Matrix<double, pairs, 1>;
+    constexpr std::size_t dim = 3 * C;                // unknowns: C control points in the camera frame
+    constexpr std::size_t pairs = C * (C - 1) / 2;    // distance constraints |cc_i - cc_j| = |cw_i - cw_j|
+    constexpr std::size_t alpha_pairs = C * (C + 1) / 2;
+    using vector_d = fixed_vector<double, dim>;
+    using betas = fixed_vector<double, C>;
+    using vector_p = fixed_vector<double, pairs>;
     const std::size_t n = object.size();
 
     // Step 2: M^T M = sum over points of (alpha alpha^T) (x) (a a^T + b b^T), a = (fx, s, cx - u),
@@ -203,18 +212,18 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
     // matrices, so four sums of alpha_j alpha_l (times 1, du, dv, du^2 + dv^2) per pair (j, l) suffice.
     std::array<double, alpha_pairs> s0{}, su{}, sv{}, sw{};
     for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d d = to_eigen(object[i]) - frame.centroid;
+        const vec3 d = object[i] - frame.centroid;
         std::array<double, C> alpha{};
         alpha[0] = 1;
-        for (int m = 1; m < C; ++m) {
-            alpha[m] = frame.axes[m - 1].dot(d) / frame.scale[m - 1];
+        for (std::size_t m = 1; m < C; ++m) {
+            alpha[m] = dot(frame.axes[m - 1], d) / frame.scale[m - 1];
             alpha[0] -= alpha[m];
         }
         const auto [u, v] = image_xy(image[i]);
         const double du = k.cx - u, dv = k.cy - v, dw = du * du + dv * dv;
-        int q = 0;
-        for (int j = 0; j < C; ++j)
-            for (int l = j; l < C; ++l, ++q) {
+        std::size_t q = 0;
+        for (std::size_t j = 0; j < C; ++j)
+            for (std::size_t l = j; l < C; ++l, ++q) {
                 const double aa = alpha[j] * alpha[l];
                 s0[q] += aa;
                 su[q] += aa * du;
@@ -222,46 +231,52 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
                 sw[q] += aa * dw;
             }
     }
-    Eigen::Matrix3d q0, qu, qv, qw;
-    q0 << k.fx * k.fx, k.fx * k.skew, 0, k.fx * k.skew, k.skew * k.skew + k.fy * k.fy, 0, 0, 0, 0;
-    qu << 0, 0, k.fx, 0, 0, k.skew, k.fx, k.skew, 0;
-    qv << 0, 0, 0, 0, 0, k.fy, 0, k.fy, 0;
-    qw << 0, 0, 0, 0, 0, 0, 0, 0, 1;
-    matrix_d mtm;
+    const mat3 q0{{k.fx * k.fx, k.fx * k.skew, 0, k.fx * k.skew, k.skew * k.skew + k.fy * k.fy, 0, 0, 0, 0}};
+    const mat3 qu{{0, 0, k.fx, 0, 0, k.skew, k.fx, k.skew, 0}};
+    const mat3 qv{{0, 0, 0, 0, 0, k.fy, 0, k.fy, 0}};
+    const mat3 qw{{0, 0, 0, 0, 0, 0, 0, 0, 1}};
+    fixed_matrix<double, dim, dim> mtm;
     {
-        int q = 0;
-        for (int j = 0; j < C; ++j)
-            for (int l = j; l < C; ++l, ++q) {
-                const Eigen::Matrix3d block = s0[q] * q0 + su[q] * qu + sv[q] * qv + sw[q] * qw;
-                mtm.template block<3, 3>(3 * j, 3 * l) = block;
-                if (l != j) mtm.template block<3, 3>(3 * l, 3 * j) = block.transpose();
+        std::size_t q = 0;
+        for (std::size_t j = 0; j < C; ++j)
+            for (std::size_t l = j; l < C; ++l, ++q) {
+                const mat3 block = s0[q] * q0 + su[q] * qu + sv[q] * qv + sw[q] * qw;
+                for (std::size_t r = 0; r < 3; ++r)
+                    for (std::size_t c = 0; c < 3; ++c) {
+                        mtm(3 * j + r, 3 * l + c) = block(r, c);
+                        mtm(3 * l + c, 3 * j + r) = block(r, c);
+                    }
             }
     }
 
-    // Step 3: the eigenvectors of the C smallest eigenvalues (Eigen sorts them ascending).
-    const Eigen::SelfAdjointEigenSolver<matrix_d> eigen(mtm);
-    if (eigen.info() != Eigen::Success) return why.set(pnp_failure::no_solution, "the eigen-decomposition of M^T M failed");
+    // Step 3: the eigenvectors of the C smallest eigenvalues (sorted ascending).
+    const auto eigen = dec::symmetric_eigen(mtm);
+    if (!eigen.ok) return why.set(pnp_failure::no_solution, "the eigen-decomposition of M^T M failed");
     std::array<vector_d, C> null_vectors;
-    for (int a = 0; a < C; ++a) null_vectors[a] = eigen.eigenvectors().col(a);
+    for (std::size_t a = 0; a < C; ++a)
+        for (std::size_t r = 0; r < dim; ++r) null_vectors[a][r] = eigen.vectors(r, a);
 
     // Control points in the object frame and the distance constraints.
-    std::array<Eigen::Vector3d, C> cw;
+    std::array<vec3, C> cw;
     cw[0] = frame.centroid;
-    for (int m = 1; m < C; ++m) cw[m] = frame.centroid + frame.scale[m - 1] * frame.axes[m - 1];
-    std::array<std::array<Eigen::Vector3d, pairs>, C> dv;  // dv[a][p] = v_a[i] - v_a[j] for pair p = (i, j)
-    vector_p rho;                                         // |cw_i - cw_j|^2
+    for (std::size_t m = 1; m < C; ++m) cw[m] = frame.centroid + frame.scale[m - 1] * frame.axes[m - 1];
+    std::array<std::array<vec3, pairs>, C> dv;  // dv[a][p] = v_a[i] - v_a[j] for pair p = (i, j)
+    vector_p rho;                               // |cw_i - cw_j|^2
     {
-        int p = 0;
-        for (int i = 0; i < C; ++i)
-            for (int j = i + 1; j < C; ++j, ++p) {
-                for (int a = 0; a < C; ++a)
-                    dv[a][p] = null_vectors[a].template segment<3>(3 * i) - null_vectors[a].template segment<3>(3 * j);
-                rho[p] = (cw[i] - cw[j]).squaredNorm();
+        std::size_t p = 0;
+        for (std::size_t i = 0; i < C; ++i)
+            for (std::size_t j = i + 1; j < C; ++j, ++p) {
+                for (std::size_t a = 0; a < C; ++a)
+                    dv[a][p] = segment3(null_vectors[a], 3 * i) - segment3(null_vectors[a], 3 * j);
+                const vec3 d = cw[i] - cw[j];
+                rho[p] = dot(d, d);
             }
     }
     // L beta_ab = rho: the linearised constraints, with the coefficient of beta_a beta_b being
     // dv_a . dv_a (a = b) or 2 dv_a . dv_b (a < b).
-    const auto coefficient = [&](int p, int a, int b) { return (a == b ? 1.0 : 2.0) * dv[a][p].dot(dv[b][p]); };
+    const auto coefficient = [&](std::size_t p, std::size_t a, std::size_t b) {
+        return (a == b ? 1.0 : 2.0) * dot(dv[a][p], dv[b][p]);
+    };
 
     // Step 4, Gauss-Newton on f_p(beta) = |sum_a beta_a dv_a[p]|^2 - rho_p = 0 (paper Eq. 15):
     // Jacobian J_pa = 2 (sum_b beta_b dv_b[p]) . dv_a[p]. Keeps the iterate with the least residual.
@@ -272,30 +287,32 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
         double best_residual = std::numeric_limits<double>::infinity();
         for (int iteration = 0; iteration <= options.gauss_newton_iterations; ++iteration) {
             vector_p residual;
-            Eigen::Matrix<double, pairs, C> jacobian;
-            for (int p = 0; p < pairs; ++p) {
-                Eigen::Vector3d d = Eigen::Vector3d::Zero();
-                for (int a = 0; a < C; ++a) d += beta[a] * dv[a][p];
-                residual[p] = rho[p] - d.squaredNorm();
-                for (int a = 0; a < C; ++a) jacobian(p, a) = 2 * d.dot(dv[a][p]);
+            fixed_matrix<double, pairs, C> jacobian;
+            for (std::size_t p = 0; p < pairs; ++p) {
+                vec3 d{};
+                for (std::size_t a = 0; a < C; ++a) d = d + beta[a] * dv[a][p];
+                residual[p] = rho[p] - dot(d, d);
+                for (std::size_t a = 0; a < C; ++a) jacobian(p, a) = 2 * dot(d, dv[a][p]);
             }
-            const double size = residual.norm();
+            const double size = norm(residual);
             if (!std::isfinite(size)) break;
             if (size < best_residual) {
                 best_residual = size;
                 best = beta;
             }
             if (iteration == options.gauss_newton_iterations) break;
-            Eigen::Matrix<double, C, C> normal = jacobian.transpose() * jacobian;
-            normal.diagonal().array() += 1e-14 * normal.trace() + std::numeric_limits<double>::min();
-            const Eigen::LLT<Eigen::Matrix<double, C, C>> cholesky(normal);
-            if (cholesky.info() != Eigen::Success) break;
-            const betas step = cholesky.solve(jacobian.transpose() * residual);
-            if (!step.allFinite()) break;
-            beta += step;
+            const fixed_matrix<double, C, C> jt_j = transpose(jacobian) * jacobian;
+            fixed_matrix<double, C, C> normal = jt_j;
+            double trace = 0;
+            for (std::size_t a = 0; a < C; ++a) trace += jt_j(a, a);
+            for (std::size_t a = 0; a < C; ++a) normal(a, a) += 1e-14 * trace + std::numeric_limits<double>::min();
+            betas step;
+            if (!dec::cholesky_solve(normal, transpose(jacobian) * residual, step)) break;
+            if (!all_finite(step)) break;
+            beta = beta + step;
             // converged: Gauss-Newton near a zero-residual solution converges quadratically, the
             // error after this step is of the order of step^2
-            if (step.norm() <= 1e-10 * beta.norm()) return beta;
+            if (norm(step) <= 1e-10 * norm(beta)) return beta;
         }
         return best;
     };
@@ -305,28 +322,36 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
     // A = sum_m (cc_m - cc0) u_m^T / k_m, so the cross-covariance sum (Pc - cc0)(Pw - cw0)^T is
     // H = A S = sum_m (cc_m - cc0) (S u_m)^T / k_m, independent of n.
     struct candidate {
-        Eigen::Matrix3d r;
-        Eigen::Vector3d t;
+        mat3 r;
+        vec3 t;
         reprojection_summary error;
         int beta_count = 0;
     };
     const auto pose_from = [&](const betas& beta, int beta_count) {
-        std::array<Eigen::Vector3d, C> cc;
-        for (int j = 0; j < C; ++j) {
-            cc[j].setZero();
-            for (int a = 0; a < C; ++a) cc[j] += beta[a] * null_vectors[a].template segment<3>(3 * j);
+        std::array<vec3, C> cc;
+        for (std::size_t j = 0; j < C; ++j) {
+            cc[j] = vec3{};
+            for (std::size_t a = 0; a < C; ++a) cc[j] = cc[j] + beta[a] * segment3(null_vectors[a], 3 * j);
         }
-        if (cc[0].z() < 0)  // the sign of the betas: the centroid must be in front of the camera
+        if (cc[0][2] < 0)  // the sign of the betas: the centroid must be in front of the camera
             for (auto& c : cc) c = -c;
-        Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-        for (int m = 1; m < C; ++m) h += (cc[m] - cc[0]) * (frame.scatter * frame.axes[m - 1]).transpose() / frame.scale[m - 1];
-        const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-        Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
-        if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) fix(2, 2) = -1;  // no reflection
+        mat3 h{};
+        for (std::size_t m = 1; m < C; ++m) {
+            const vec3 d = cc[m] - cc[0], su_m = frame.scatter * frame.axes[m - 1];
+            for (std::size_t i = 0; i < 3; ++i)
+                for (std::size_t j = 0; j < 3; ++j) h(i, j) += d[i] * su_m[j] / frame.scale[m - 1];
+        }
         candidate c;
-        c.r = svd.matrixU() * fix * svd.matrixV().transpose();
-        c.t = cc[0] - c.r * frame.centroid;
         c.beta_count = beta_count;
+        const dec::svd3_result svd = dec::svd3(h);
+        if (!svd.ok) {  // not finite: the caller skips it
+            c.r.values.fill(std::numeric_limits<double>::quiet_NaN());
+            return c;
+        }
+        mat3 fix = mat3::identity();
+        if (determinant(svd.u * transpose(svd.v)) < 0) fix(2, 2) = -1;  // no reflection
+        c.r = svd.u * fix * transpose(svd.v);
+        c.t = cc[0] - c.r * frame.centroid;
         c.error = reproject(object, image, k, c.r, c.t);
         return c;
     };
@@ -335,17 +360,16 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
     // and the approximations OpenCV uses for N = 3 (five unknowns) and N = 4 (planar N = 3).
     // Each start is refined by Gauss-Newton; the start decides which local solution it reaches,
     // so all are tried and the reprojection error decides.
-    constexpr int starts = C == 4 ? 5 : 3;
-    std::array<betas, starts> initial;
+    constexpr std::size_t starts = C == 4 ? 5 : 3;
+    std::array<betas, starts> initial{};
     std::array<int, starts> start_n{};
-    for (auto& b : initial) b.setZero();
     const auto from_squares = [](double b00) { return std::sqrt(std::abs(b00)); };
     const auto signed_root = [](double b0a, double baa) { return (b0a < 0 ? -1.0 : 1.0) * std::sqrt(std::abs(baa)); };
-    int s = 0;
+    std::size_t s = 0;
     {  // N = 1: beta = sum |dv_0| |cw_i - cw_j| / sum |dv_0|^2
         double num = 0, den = 0;
-        for (int p = 0; p < pairs; ++p) {
-            const double len = dv[0][p].norm();
+        for (std::size_t p = 0; p < pairs; ++p) {
+            const double len = norm(dv[0][p]);
             num += len * std::sqrt(rho[p]);
             den += len * len;
         }
@@ -353,31 +377,44 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
         start_n[s++] = 1;
     }
     {  // N = 2: unknowns (b00, b01, b11), beta_0 = sqrt b00, beta_1 = sign(b01) sqrt b11
-        Eigen::Matrix<double, pairs, 3> l;
-        for (int p = 0; p < pairs; ++p) l.row(p) << coefficient(p, 0, 0), coefficient(p, 0, 1), coefficient(p, 1, 1);
-        const Eigen::Vector3d x = l.colPivHouseholderQr().solve(rho);
+        fixed_matrix<double, pairs, 3> l;
+        for (std::size_t p = 0; p < pairs; ++p) {
+            l(p, 0) = coefficient(p, 0, 0);
+            l(p, 1) = coefficient(p, 0, 1);
+            l(p, 2) = coefficient(p, 1, 1);
+        }
+        const vec3 x = dec::least_squares(l, rho);
         initial[s][0] = from_squares(x[0]);
         initial[s][1] = signed_root(x[1], x[2]);
         start_n[s++] = 2;
     }
     if constexpr (C == 4) {
         {  // N = 3: unknowns (b00, b01, b11, b02, b12, b22), six equations
-            Eigen::Matrix<double, 6, 6> l;
-            for (int p = 0; p < pairs; ++p)
-                l.row(p) << coefficient(p, 0, 0), coefficient(p, 0, 1), coefficient(p, 1, 1), coefficient(p, 0, 2),
-                    coefficient(p, 1, 2), coefficient(p, 2, 2);
-            const Eigen::Matrix<double, 6, 1> x = l.colPivHouseholderQr().solve(rho);
+            fixed_matrix<double, 6, 6> l;
+            for (std::size_t p = 0; p < pairs; ++p) {
+                l(p, 0) = coefficient(p, 0, 0);
+                l(p, 1) = coefficient(p, 0, 1);
+                l(p, 2) = coefficient(p, 1, 1);
+                l(p, 3) = coefficient(p, 0, 2);
+                l(p, 4) = coefficient(p, 1, 2);
+                l(p, 5) = coefficient(p, 2, 2);
+            }
+            const fixed_vector<double, 6> x = dec::least_squares(l, rho);
             initial[s][0] = from_squares(x[0]);
             initial[s][1] = signed_root(x[1], x[2]);
             initial[s][2] = signed_root(x[3], x[5]);
             start_n[s++] = 3;
         }
         {  // N = 3 as OpenCV: unknowns (b00, b01, b11, b02, b12), beta_2 = b02 / beta_0
-            Eigen::Matrix<double, 6, 5> l;
-            for (int p = 0; p < pairs; ++p)
-                l.row(p) << coefficient(p, 0, 0), coefficient(p, 0, 1), coefficient(p, 1, 1), coefficient(p, 0, 2),
-                    coefficient(p, 1, 2);
-            const Eigen::Matrix<double, 5, 1> x = l.colPivHouseholderQr().solve(rho);
+            fixed_matrix<double, 6, 5> l;
+            for (std::size_t p = 0; p < pairs; ++p) {
+                l(p, 0) = coefficient(p, 0, 0);
+                l(p, 1) = coefficient(p, 0, 1);
+                l(p, 2) = coefficient(p, 1, 1);
+                l(p, 3) = coefficient(p, 0, 2);
+                l(p, 4) = coefficient(p, 1, 2);
+            }
+            const fixed_vector<double, 5> x = dec::least_squares(l, rho);
             initial[s][0] = from_squares(x[0]);
             initial[s][1] = signed_root(x[1], x[2]);
             initial[s][2] = initial[s][0] > 0 ? x[3] / initial[s][0] : 0;
@@ -385,31 +422,31 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
         }
     }
     {  // N = C: unknowns (b00, b01, .., b0(C-1)) only, beta_0 = sqrt b00, beta_a = b0a / beta_0
-        Eigen::Matrix<double, pairs, C> l;
-        for (int p = 0; p < pairs; ++p)
-            for (int a = 0; a < C; ++a) l(p, a) = coefficient(p, 0, a);
-        const betas x = l.colPivHouseholderQr().solve(rho);
+        fixed_matrix<double, pairs, C> l;
+        for (std::size_t p = 0; p < pairs; ++p)
+            for (std::size_t a = 0; a < C; ++a) l(p, a) = coefficient(p, 0, a);
+        const betas x = dec::least_squares(l, rho);
         initial[s][0] = from_squares(x[0]);
-        for (int a = 1; a < C; ++a) initial[s][a] = initial[s][0] > 0 ? x[a] / initial[s][0] : 0;
-        start_n[s++] = C;
+        for (std::size_t a = 1; a < C; ++a) initial[s][a] = initial[s][0] > 0 ? x[a] / initial[s][0] : 0;
+        start_n[s++] = static_cast<int>(C);
     }
 
     std::optional<candidate> best;
     std::size_t fewest_behind = n + 1;
     bool any_finite = false;
     std::array<betas, starts> tried;
-    int tried_count = 0;
-    for (int i = 0; i < starts; ++i) {
-        if (!initial[i].allFinite()) continue;
+    std::size_t tried_count = 0;
+    for (std::size_t i = 0; i < starts; ++i) {
+        if (!all_finite(initial[i])) continue;
         const betas beta = refine(initial[i]);
-        if (!beta.allFinite()) continue;
+        if (!all_finite(beta)) continue;
         bool seen = false;  // different starts often reach the same betas (up to the sign)
-        for (int j = 0; j < tried_count && !seen; ++j)
-            seen = std::min((beta - tried[j]).norm(), (beta + tried[j]).norm()) <= 1e-12 * beta.norm();
+        for (std::size_t j = 0; j < tried_count && !seen; ++j)
+            seen = std::min(norm(beta - tried[j]), norm(beta + tried[j])) <= 1e-12 * norm(beta);
         if (seen) continue;
         tried[tried_count++] = beta;
         const candidate c = pose_from(beta, start_n[i]);
-        if (!c.r.allFinite() || !c.t.allFinite() || !std::isfinite(c.error.mean)) continue;
+        if (!all_finite(c.r) || !all_finite(c.t) || !std::isfinite(c.error.mean)) continue;
         any_finite = true;
         fewest_behind = std::min(fewest_behind, c.error.behind_camera);
         if (c.error.behind_camera > 0) continue;
@@ -426,10 +463,8 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
         return why.set(pnp_failure::poor_fit, "the best pose reprojects with a mean error of " +
                                                   std::to_string(best->error.mean) + " px, more than the " +
                                                   std::to_string(options.max_reprojection_error) + " px allowed");
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) out.rotation(static_cast<std::size_t>(i), static_cast<std::size_t>(j)) = best->r(i, j);
-        out.translation[static_cast<std::size_t>(i)] = best->t[i];
-    }
+    out.rotation = best->r;
+    out.translation = best->t;
     out.reprojection_error = best->error.mean;
     out.rms_reprojection_error = best->error.rms;
     out.beta_count = best->beta_count;
@@ -471,17 +506,16 @@ bool solve(std::span<const vec3> object, std::span<const ImagePoint> image, cons
 
     // Step 1: PCA of the object points.
     object_frame frame;
-    frame.centroid.setZero();
-    for (std::size_t i = 0; i < n; ++i) frame.centroid += to_eigen(object[i]);
-    frame.centroid /= static_cast<double>(n);
-    frame.scatter.setZero();
+    for (std::size_t i = 0; i < n; ++i) frame.centroid = frame.centroid + object[i];
+    for (double& c : frame.centroid.values) c /= static_cast<double>(n);
     for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d d = to_eigen(object[i]) - frame.centroid;
-        frame.scatter.noalias() += d * d.transpose();
+        const vec3 d = object[i] - frame.centroid;
+        for (std::size_t r = 0; r < 3; ++r)
+            for (std::size_t c = 0; c < 3; ++c) frame.scatter(r, c) += d[r] * d[c];
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(frame.scatter);
-    if (pca.info() != Eigen::Success) return why.set(pnp_failure::no_solution, "the PCA of the object points failed");
-    const Eigen::Vector3d lambda = pca.eigenvalues();  // ascending
+    const auto pca = decompositions::symmetric_eigen(frame.scatter);
+    if (!pca.ok) return why.set(pnp_failure::no_solution, "the PCA of the object points failed");
+    const vec3& lambda = pca.values;  // ascending
     if (!(lambda[2] > 0)) return why.set(pnp_failure::coincident_points, "all " + std::to_string(n) + " object points coincide");
     const double width = std::sqrt(std::max(lambda[1], 0.0) / lambda[2]);
     const double thickness = std::sqrt(std::max(lambda[0], 0.0) / lambda[2]);
@@ -497,8 +531,8 @@ bool solve(std::span<const vec3> object, std::span<const ImagePoint> image, cons
         for (std::size_t i = 0; i < n && count < 4; ++i) {
             bool is_new = true;
             for (std::size_t j = 0; j < count && is_new; ++j) {
-                const Eigen::Vector3d d = to_eigen(object[i]) - to_eigen(object[distinct[j]]);
-                if (d.squaredNorm() <= same2) is_new = false;
+                const vec3 d = object[i] - object[distinct[j]];
+                if (dot(d, d) <= same2) is_new = false;
             }
             if (is_new) distinct[count++] = i;
         }
@@ -531,8 +565,8 @@ bool solve(std::span<const vec3> object, std::span<const ImagePoint> image, cons
                            "the image points are collinear (width / extent = " + std::to_string(ratio) +
                                "): the camera sees the object plane edge-on, or the points do not match");
     }
-    for (int m = 0; m < 3; ++m) {
-        frame.axes[m] = pca.eigenvectors().col(2 - m);
+    for (std::size_t m = 0; m < 3; ++m) {
+        for (std::size_t r = 0; r < 3; ++r) frame.axes[m][r] = pca.vectors(r, 2 - m);
         frame.scale[m] = std::sqrt(std::max(lambda[2 - m], 0.0) / static_cast<double>(n));
     }
     if (planar) return solve_with_control_points<3>(object, image, k, frame, options, out, why);
@@ -600,11 +634,7 @@ std::optional<pnp_result> try_solve(std::span<const vec3> object, std::span<cons
     if (object_points.size() != image_points.size())
         fail("reprojection_error: " + std::to_string(object_points.size()) + " object points but " +
              std::to_string(image_points.size()) + " image points");
-    Eigen::Matrix3d r;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) r(i, j) = pose.rotation(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
-    const Eigen::Vector3d t(pose.translation[0], pose.translation[1], pose.translation[2]);
-    return detail::epnp::reproject(object_points, image_points, k, r, t);
+    return detail::epnp::reproject(object_points, image_points, k, pose.rotation, pose.translation);
 }
 
 }  // namespace vigil::inline VIGIL_ABI
