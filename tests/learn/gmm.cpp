@@ -6,6 +6,8 @@
 #include "test_data.hpp"
 
 #if VIGIL_HAVE_EIGEN
+#include <Eigen/Cholesky>  // llt() for drawing the samples (gmm.hpp needs only Eigen/Core)
+
 #include <cmath>
 #include <cstdint>
 #include <limits>

@@ -1,9 +1,12 @@
 // Gaussian mixture models fitted by expectation-maximisation, Sect. 4.3.2 (after Bishop): the mixture
 // density of Eq. 4.34/4.39, responsibilities Eq. 4.40/4.49, the M-step of Eq. 4.50-4.53 and the
-// log-likelihood of Eq. 4.41/4.54 as convergence measure. Needs Eigen (covariances, Cholesky).
+// log-likelihood of Eq. 4.41/4.54 as convergence measure. Needs Eigen (its vectors and matrices
+// are the interface). The Cholesky factors, triangular solves and the M-step sums are plain loops
+// over Eigen's storage: Eigen's LLT, triangular-matrix solve and matrix products cost seconds of
+// compile time in every translation unit (their blocked kernels), for matrices that are D x D with
+// D a handful here.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -112,9 +115,21 @@ private:
             fail(std::string(what) + ": x has " + std::to_string(x.size()) + " values, the mixture " +
                  std::to_string(dimension()));
     }
+    /// |L_k^-1 (x - mu_k)|^2, the Mahalanobis term of Eq. 4.33, by forward substitution.
+    double mahalanobis2(std::size_t k, const Eigen::VectorXd& x) const {
+        const Eigen::MatrixXd& l = factors_[k];
+        Eigen::VectorXd z = x - components_[k].mean;
+        for (Eigen::Index i = 0; i < z.size(); ++i) {  // L z = x - mu, column by column
+            z[i] /= l(i, i);
+            for (Eigen::Index r = i + 1; r < z.size(); ++r) z[r] -= z[i] * l(r, i);
+        }
+        double s = 0;
+        for (Eigen::Index i = 0; i < z.size(); ++i) s += z[i] * z[i];
+        return s;
+    }
     double log_gaussian_unchecked(std::size_t k, const Eigen::VectorXd& x) const {
-        const Eigen::VectorXd z = factors_[k].matrixL().solve(x - components_[k].mean);
-        return -0.5 * (static_cast<double>(x.size()) * std::log(2 * std::numbers::pi) + log_det_[k] + z.squaredNorm());
+        const double log_2pi = std::log(2 * std::numbers::pi);
+        return -0.5 * (mahalanobis2(k, x) + (static_cast<double>(x.size()) * log_2pi + log_det_[k]));
     }
     Eigen::VectorXd log_joint(const Eigen::VectorXd& x) const {
         Eigen::VectorXd l(static_cast<Eigen::Index>(components_.size()));
@@ -137,18 +152,27 @@ public:
         const Eigen::Index N = samples.rows(), D = samples.cols();
         out.resize(N, static_cast<Eigen::Index>(components_.size()));
         const double log_2pi = std::log(2 * std::numbers::pi);
+        Eigen::MatrixXd z(N, D);  // row n: L_k^-1 (x_n - mu_k), solved for all samples at once
         for (std::size_t k = 0; k < components_.size(); ++k) {
             const auto col = static_cast<Eigen::Index>(k);
             if (!(components_[k].weight > 0)) {
                 out.col(col).setConstant(-std::numeric_limits<double>::infinity());
                 continue;
             }
-            Eigen::MatrixXd z = (samples.rowwise() - components_[k].mean.transpose()).transpose();  // D x N
-            factors_[k].matrixL().solveInPlace(z);
-            out.col(col) = (-0.5 * (z.colwise().squaredNorm().array() + static_cast<double>(D) * log_2pi + log_det_[k]) +
-                            std::log(components_[k].weight))
-                               .transpose()
-                               .matrix();
+            const Eigen::MatrixXd& l = factors_[k];
+            for (Eigen::Index i = 0; i < D; ++i)
+                for (Eigen::Index n = 0; n < N; ++n) z(n, i) = samples(n, i) - components_[k].mean[i];
+            for (Eigen::Index i = 0; i < D; ++i) {  // the solve of mahalanobis2, samples innermost
+                for (Eigen::Index n = 0; n < N; ++n) z(n, i) /= l(i, i);
+                for (Eigen::Index r = i + 1; r < D; ++r)
+                    for (Eigen::Index n = 0; n < N; ++n) z(n, r) -= z(n, i) * l(r, i);
+            }
+            const double log_weight = std::log(components_[k].weight);
+            for (Eigen::Index n = 0; n < N; ++n) {
+                double m = 0;
+                for (Eigen::Index i = 0; i < D; ++i) m += z(n, i) * z(n, i);
+                out(n, col) = -0.5 * (m + static_cast<double>(D) * log_2pi + log_det_[k]) + log_weight;
+            }
         }
     }
 
@@ -170,24 +194,59 @@ public:
             if (!c.covariance.isApprox(c.covariance.transpose(), 1e-9))
                 fail(name + ": covariance is not symmetric");
             total += c.weight;
-            Eigen::LLT<Eigen::MatrixXd> llt(c.covariance);
-            if (llt.info() != Eigen::Success || !(llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0))
+            Eigen::MatrixXd l;
+            if (!cholesky(c.covariance, l))
                 fail(name + ": covariance is singular or not positive definite (raise gmm_options::regularisation)");
             double log_det = 0;
-            for (Eigen::Index i = 0; i < d; ++i) log_det += 2 * std::log(llt.matrixL().toDenseMatrix()(i, i));
-            factors_.push_back(std::move(llt));
+            for (Eigen::Index i = 0; i < d; ++i) log_det += 2 * std::log(l(i, i));
+            factors_.push_back(std::move(l));
             log_det_.push_back(log_det);
         }
         if (std::abs(total - 1) > 1e-9) fail("gaussian_mixture: weights sum to " + std::to_string(total) + ", not 1 (Eq. 4.35)");
     }
 
 private:
+    /// The lower factor L of a = L L^T from the lower triangle of a (the loops of Eigen's
+    /// unblocked LLT); false when a pivot is not positive (or not a number).
+    static bool cholesky(const Eigen::MatrixXd& a, Eigen::MatrixXd& l) {
+        const Eigen::Index d = a.rows();
+        l = Eigen::MatrixXd::Zero(d, d);
+        for (Eigen::Index k = 0; k < d; ++k) {
+            double s = 0;
+            for (Eigen::Index j = 0; j < k; ++j) s += l(k, j) * l(k, j);
+            const double x = a(k, k) - s;
+            if (!(x > 0)) return false;
+            l(k, k) = std::sqrt(x);
+            for (Eigen::Index r = k + 1; r < d; ++r) {
+                double t = 0;
+                for (Eigen::Index j = 0; j < k; ++j) t += l(r, j) * l(k, j);
+                l(r, k) = (a(r, k) - t) / l(k, k);
+            }
+        }
+        return true;
+    }
+
     std::vector<gaussian_component> components_;
-    std::vector<Eigen::LLT<Eigen::MatrixXd>> factors_;
+    std::vector<Eigen::MatrixXd> factors_;  ///< the lower Cholesky factor of each covariance
     std::vector<double> log_det_;
 };
 
 namespace detail {
+/// sum_n a[n] b[n] in four interleaved partial sums (as a matrix product's kernel does: faster
+/// than one chain of dependent additions, and the same for every call).
+inline double gmm_dot(const double* a, const double* b, Eigen::Index n) noexcept {
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    Eigen::Index i = 0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
+    }
+    for (; i < n; ++i) s0 += a[i] * b[i];
+    return (s0 + s1) + (s2 + s3);
+}
+
 inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
     if (samples.rows() == 0 || samples.cols() == 0)
         fail(std::string(what) + ": no samples (empty data, " + std::to_string(samples.rows()) + "x" +
@@ -232,6 +291,7 @@ inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
     double ll = e_step();
     g.log_likelihoods.push_back(ll);
     std::vector<gaussian_component> next = g.components();
+    Eigen::MatrixXd centred, weighted;  // M-step scratch, N x D
     for (int it = 1; it <= options.max_iterations; ++it) {
         // M-step, Eq. 4.50-4.53.
         for (Eigen::Index k = 0; k < K; ++k) {
@@ -241,11 +301,25 @@ inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
                 c.weight = 0;
                 continue;
             }
-            c.mean = (samples.transpose() * gamma.col(k)) / Nk;  // Eq. 4.50
-            const Eigen::MatrixXd centred = samples.rowwise() - c.mean.transpose();
-            c.covariance = (centred.transpose() * (centred.array().colwise() * gamma.col(k).array()).matrix()) / Nk;  // Eq. 4.51
-            c.covariance = 0.5 * (c.covariance + c.covariance.transpose()).eval();
-            c.covariance += options.regularisation * Eigen::MatrixXd::Identity(D, D);
+            for (Eigen::Index j = 0; j < D; ++j)  // Eq. 4.50
+                c.mean[j] = detail::gmm_dot(samples.col(j).data(), gamma.col(k).data(), N) / Nk;
+            centred.resize(N, D);  // Eq. 4.51: sum_n gamma_nk (x_n - mu_k)(x_n - mu_k)^T
+            weighted.resize(N, D);
+            for (Eigen::Index j = 0; j < D; ++j)
+                for (Eigen::Index n = 0; n < N; ++n) {
+                    centred(n, j) = samples(n, j) - c.mean[j];
+                    weighted(n, j) = centred(n, j) * gamma(n, k);
+                }
+            c.covariance.resize(D, D);
+            for (Eigen::Index j = 0; j < D; ++j)
+                for (Eigen::Index i = 0; i < D; ++i)
+                    c.covariance(i, j) = detail::gmm_dot(centred.col(i).data(), weighted.col(j).data(), N);
+            for (Eigen::Index j = 0; j < D; ++j)
+                for (Eigen::Index i = 0; i <= j; ++i) {  // / Nk, symmetric exactly, + r I
+                    const double v = 0.5 * (c.covariance(i, j) / Nk + c.covariance(j, i) / Nk);
+                    c.covariance(i, j) = c.covariance(j, i) = v;
+                }
+            for (Eigen::Index i = 0; i < D; ++i) c.covariance(i, i) += options.regularisation;
             c.weight = Nk / static_cast<double>(N);  // Eq. 4.52
         }
         double total = 0;
