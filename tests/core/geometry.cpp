@@ -31,4 +31,8 @@ TEST_CASE("geometry: printing") {
     std::ostringstream os;
     os << rect<int>{1, 2, 3, 4} << ' ' << point<int>{5, 6} << ' ' << extent<int>{7, 8};
     CHECK(os.str() == "[1, 2, 3x4] (5, 6) 7x8");
+    // the operators are templates on the stream (geometry.hpp needs only <iosfwd>): wide streams too
+    std::wostringstream wide;
+    wide << rect<double>{0.5, 1, 2, 3};
+    CHECK(wide.str() == L"[0.5, 1, 2x3]");
 }

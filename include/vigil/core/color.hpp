@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
-#include <ostream>
+#include <iosfwd>  // operator<< below are templates: whoever has a stream has <ostream>
 #include <type_traits>
 
 #include "vigil/core/config.hpp"
@@ -58,19 +58,24 @@ static_assert(sizeof(rgb32f) == 12 && sizeof(bgr32f) == 12 && sizeof(hsv8) == 3 
                   sizeof(hsi32f) == 12,
               "colour pixels must be packed triplets");
 
-inline std::ostream& operator<<(std::ostream& os, const hsv8& p) {
+template <class Char, class Traits>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const hsv8& p) {
     return os << "hsv(" << int(p.h) << ", " << int(p.s) << ", " << int(p.v) << ')';
 }
-inline std::ostream& operator<<(std::ostream& os, const hsv32f& p) {
+template <class Char, class Traits>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const hsv32f& p) {
     return os << "hsv(" << p.h << ", " << p.s << ", " << p.v << ')';
 }
-inline std::ostream& operator<<(std::ostream& os, const hsi32f& p) {
+template <class Char, class Traits>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const hsi32f& p) {
     return os << "hsi(" << p.h << ", " << p.s << ", " << p.i << ')';
 }
-inline std::ostream& operator<<(std::ostream& os, const rgb32f& p) {
+template <class Char, class Traits>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const rgb32f& p) {
     return os << "rgb(" << p.r << ", " << p.g << ", " << p.b << ')';
 }
-inline std::ostream& operator<<(std::ostream& os, const bgr32f& p) {
+template <class Char, class Traits>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const bgr32f& p) {
     return os << "bgr(" << p.b << ", " << p.g << ", " << p.r << ')';
 }
 

@@ -2,7 +2,7 @@
 #pragma once
 
 #include <algorithm>
-#include <ostream>
+#include <iosfwd>  // operator<< below are templates: whoever has a stream has <ostream>
 #include <type_traits>
 
 #include "vigil/core/config.hpp"
@@ -77,16 +77,16 @@ template <class T>
     return joint > 0.0 ? common / joint : 0.0;
 }
 
-template <class T>
-std::ostream& operator<<(std::ostream& os, const point<T>& p) {
+template <class Char, class Traits, class T>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const point<T>& p) {
     return os << '(' << p.x << ", " << p.y << ')';
 }
-template <class T>
-std::ostream& operator<<(std::ostream& os, const extent<T>& s) {
+template <class Char, class Traits, class T>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const extent<T>& s) {
     return os << s.width << 'x' << s.height;
 }
-template <class T>
-std::ostream& operator<<(std::ostream& os, const rect<T>& r) {
+template <class Char, class Traits, class T>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const rect<T>& r) {
     return os << '[' << r.x << ", " << r.y << ", " << r.width << 'x' << r.height << ']';
 }
 

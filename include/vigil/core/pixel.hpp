@@ -2,7 +2,7 @@
 #pragma once
 
 #include <cstdint>
-#include <ostream>
+#include <iosfwd>  // operator<< below are templates: whoever has a stream has <ostream>
 #include <type_traits>
 
 #include "vigil/core/config.hpp"
@@ -30,10 +30,12 @@ static_assert(sizeof(rgb8) == 3 && sizeof(bgr8) == 3, "colour pixels must be pac
 template <class T>
 concept pixel = std::is_trivially_copyable_v<T> && std::is_default_constructible_v<T>;
 
-inline std::ostream& operator<<(std::ostream& os, const rgb8& p) {
+template <class Char, class Traits>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const rgb8& p) {
     return os << "rgb(" << int(p.r) << ", " << int(p.g) << ", " << int(p.b) << ')';
 }
-inline std::ostream& operator<<(std::ostream& os, const bgr8& p) {
+template <class Char, class Traits>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const bgr8& p) {
     return os << "bgr(" << int(p.b) << ", " << int(p.g) << ", " << int(p.r) << ')';
 }
 

@@ -6,7 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <ostream>
+#include <iosfwd>  // operator<< below are templates: whoever has a stream has <ostream>
 
 #include "vigil/core/config.hpp"
 
@@ -165,8 +165,8 @@ template <class T, std::size_t N>
     return mat3::identity() + std::sin(theta) * kx + (1.0 - std::cos(theta)) * (kx * kx);
 }
 
-template <class T, std::size_t R, std::size_t C>
-std::ostream& operator<<(std::ostream& os, const fixed_matrix<T, R, C>& m) {
+template <class Char, class Traits, class T, std::size_t R, std::size_t C>
+std::basic_ostream<Char, Traits>& operator<<(std::basic_ostream<Char, Traits>& os, const fixed_matrix<T, R, C>& m) {
     os << '[';
     for (std::size_t r = 0; r < R; ++r) {
         if (r) os << "; ";

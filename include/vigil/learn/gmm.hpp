@@ -94,9 +94,9 @@ public:
             fail("gaussian_mixture::log_likelihood: samples have " + std::to_string(samples.cols()) +
                  " columns, the mixture " + std::to_string(dimension()));
         double s = 0;
-        Eigen::VectorXd x;
+        Eigen::VectorXd x(samples.cols());
         for (Eigen::Index n = 0; n < samples.rows(); ++n) {
-            x = samples.row(n).transpose();
+            for (Eigen::Index j = 0; j < x.size(); ++j) x[j] = samples(n, j);
             Eigen::VectorXd l = log_joint(x);
             s += log_sum_exp(l);
         }
@@ -190,9 +190,18 @@ public:
             if (c.mean.size() != d || c.covariance.rows() != d || c.covariance.cols() != d)
                 fail(name + " has sizes inconsistent with dimension " + std::to_string(d));
             if (!(c.weight >= 0 && c.weight <= 1)) fail(name + ": weight outside [0, 1] (Eq. 4.35)");
-            if (!c.mean.allFinite() || !c.covariance.allFinite()) fail(name + ": mean or covariance not finite");
-            if (!c.covariance.isApprox(c.covariance.transpose(), 1e-9))
-                fail(name + ": covariance is not symmetric");
+            bool finite = true;
+            double asymmetry = 0, size = 0;  // |C - C^T|^2 and |C|^2, Eigen's isApprox(C^T, 1e-9)
+            for (Eigen::Index j = 0; j < d; ++j) {
+                finite = finite && std::isfinite(c.mean[j]);
+                for (Eigen::Index i = 0; i < d; ++i) {
+                    finite = finite && std::isfinite(c.covariance(i, j));
+                    asymmetry += (c.covariance(i, j) - c.covariance(j, i)) * (c.covariance(i, j) - c.covariance(j, i));
+                    size += c.covariance(i, j) * c.covariance(i, j);
+                }
+            }
+            if (!finite) fail(name + ": mean or covariance not finite");
+            if (!(asymmetry <= 1e-9 * 1e-9 * size)) fail(name + ": covariance is not symmetric");
             total += c.weight;
             Eigen::MatrixXd l;
             if (!cholesky(c.covariance, l))
@@ -280,10 +289,13 @@ inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
     auto e_step = [&] {  // Eq. 4.49 into gamma; returns Eq. 4.54
         g.log_joint_all(samples, gamma);  // ln pi_k + ln N(x_n | mu_k, Sigma_k)
         double ll = 0;
-        for (Eigen::Index n = 0; n < N; ++n) {
-            const double m = gamma.row(n).maxCoeff();
-            const double log_p = m + std::log((gamma.row(n).array() - m).exp().sum());
-            gamma.row(n) = (gamma.row(n).array() - log_p).exp().matrix();
+        for (Eigen::Index n = 0; n < N; ++n) {  // log-sum-exp over the row
+            double m = gamma(n, 0);
+            for (Eigen::Index k = 1; k < K; ++k) m = std::max(m, gamma(n, k));
+            double sum = std::exp(gamma(n, 0) - m);
+            for (Eigen::Index k = 1; k < K; ++k) sum += std::exp(gamma(n, k) - m);
+            const double log_p = m + std::log(sum);
+            for (Eigen::Index k = 0; k < K; ++k) gamma(n, k) = std::exp(gamma(n, k) - log_p);
             ll += log_p;
         }
         return ll;
@@ -357,30 +369,35 @@ inline void gmm_check(const Eigen::MatrixXd& samples, const char* what) {
     const kmeans_result km = kmeans(rows, static_cast<std::size_t>(D), K, options.initialisation);
     std::vector<gaussian_component> start(K);
     std::vector<double> counts(K, 0.0);
+    // out += (x_n - mean)(x_n - mean)^T
+    const auto add_scatter = [&](Eigen::Index n, const Eigen::VectorXd& mean, Eigen::MatrixXd& out) {
+        for (Eigen::Index j = 0; j < D; ++j)
+            for (Eigen::Index i = 0; i < D; ++i) out(i, j) += (samples(n, i) - mean[i]) * (samples(n, j) - mean[j]);
+    };
     for (std::size_t k = 0; k < K; ++k) {
         start[k].mean = Eigen::Map<const Eigen::VectorXd>(km.centre(k).data(), D);
-        start[k].covariance = Eigen::MatrixXd::Zero(D, D);
+        start[k].covariance.setZero(D, D);
     }
     for (Eigen::Index n = 0; n < N; ++n) {
         const auto k = static_cast<std::size_t>(km.labels[static_cast<std::size_t>(n)]);
-        const Eigen::VectorXd d = samples.row(n).transpose() - start[k].mean;
-        start[k].covariance += d * d.transpose();
+        add_scatter(n, start[k].mean, start[k].covariance);
         counts[k] += 1;
     }
     // A cluster of one sample (or of equal samples) has a zero covariance: it gets the covariance
     // of all the data instead, so that EM can start.
-    Eigen::MatrixXd all = Eigen::MatrixXd::Zero(D, D);
-    const Eigen::VectorXd mean_all = samples.colwise().mean().transpose();
-    for (Eigen::Index n = 0; n < N; ++n) {
-        const Eigen::VectorXd d = samples.row(n).transpose() - mean_all;
-        all += d * d.transpose();
+    Eigen::VectorXd mean_all = Eigen::VectorXd::Zero(D);
+    for (Eigen::Index j = 0; j < D; ++j) {
+        for (Eigen::Index n = 0; n < N; ++n) mean_all[j] += samples(n, j);
+        mean_all[j] /= static_cast<double>(N);
     }
+    Eigen::MatrixXd all = Eigen::MatrixXd::Zero(D, D);
+    for (Eigen::Index n = 0; n < N; ++n) add_scatter(n, mean_all, all);
     all /= static_cast<double>(N);
     for (std::size_t k = 0; k < K; ++k) {
         start[k].weight = counts[k] / static_cast<double>(N);
         if (counts[k] > 0) start[k].covariance /= counts[k];
         if (counts[k] < 2) start[k].covariance = all;
-        start[k].covariance += options.regularisation * Eigen::MatrixXd::Identity(D, D);
+        for (Eigen::Index i = 0; i < D; ++i) start[k].covariance(i, i) += options.regularisation;
     }
     return fit_gmm(samples, gaussian_mixture(std::move(start)), options);
 }

@@ -2,15 +2,51 @@
 // standard library (std::uniform_*_distribution are not specified bit for bit, so they are not used).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
-#include <random>
 
 #include "vigil/core/config.hpp"
 
 namespace vigil::inline VIGIL_ABI::detail {
 
-/// std::mt19937_64 (its output is fixed by the standard) with explicit conversions.
+/// The 64-bit Mersenne twister with the parameters of std::mt19937_64, whose output the standard
+/// fixes ([rand.predef]: the 10000th value from the default seed 5489 is 9981545732273789042),
+/// written out because <random> costs every including translation unit ~0.4 s to parse.
+class mersenne_twister_64 {
+public:
+    explicit mersenne_twister_64(std::uint64_t seed) noexcept {
+        state_[0] = seed;
+        for (std::size_t i = 1; i < n; ++i)
+            state_[i] = 6364136223846793005ULL * (state_[i - 1] ^ (state_[i - 1] >> 62)) + i;
+    }
+
+    std::uint64_t operator()() noexcept {
+        if (next_ == n) twist();
+        std::uint64_t y = state_[next_++];
+        y ^= (y >> 29) & 0x5555555555555555ULL;  // tempering
+        y ^= (y << 17) & 0x71d67fffeda60000ULL;
+        y ^= (y << 37) & 0xfff7eee000000000ULL;
+        return y ^ (y >> 43);
+    }
+
+private:
+    static constexpr std::size_t n = 312, m = 156;
+
+    void twist() noexcept {
+        constexpr std::uint64_t upper = ~std::uint64_t{0} << 31, lower = ~upper;
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint64_t y = (state_[i] & upper) | (state_[(i + 1) % n] & lower);
+            state_[i] = state_[(i + m) % n] ^ (y >> 1) ^ ((y & 1) ? 0xb5026f5aa96619e9ULL : 0);
+        }
+        next_ = 0;
+    }
+
+    std::array<std::uint64_t, n> state_{};
+    std::size_t next_ = n;
+};
+
+/// mersenne_twister_64 (std::mt19937_64) with explicit conversions.
 class learn_random {
 public:
     explicit learn_random(std::uint64_t seed) : engine_(seed) {}
@@ -28,7 +64,7 @@ public:
     }
 
 private:
-    std::mt19937_64 engine_;
+    mersenne_twister_64 engine_;
 };
 
 }  // namespace vigil::inline VIGIL_ABI::detail
