@@ -3,9 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>  // not <fstream>: its streams and locales cost every loader's includer ~0.3 s
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <span>
 #include <string>
 #include <string_view>
@@ -36,10 +35,19 @@ namespace vigil::inline VIGIL_ABI {
     const auto status = std::filesystem::status(path, ec);
     if (!std::filesystem::exists(status)) failed("cannot open", "no such file");
     if (!std::filesystem::is_regular_file(status)) failed("cannot open", "not a regular file");
-    std::ifstream in(path, std::ios::binary);
+#ifdef _WIN32
+    std::FILE* in = _wfopen(path.c_str(), L"rb");
+#else
+    std::FILE* in = std::fopen(path.c_str(), "rb");
+#endif
     if (!in) failed("cannot open");
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) failed("cannot read");
+    std::string bytes;
+    char buffer[65536];
+    std::size_t got = 0;
+    while ((got = std::fread(buffer, 1, sizeof buffer, in)) > 0) bytes.append(buffer, got);
+    const bool bad = std::ferror(in) != 0;
+    std::fclose(in);
+    if (bad) failed("cannot read");
     return bytes;
 }
 
