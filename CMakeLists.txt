@@ -25,6 +25,9 @@ target_sources(vigil INTERFACE FILE_SET HEADERS BASE_DIRS "${PROJECT_SOURCE_DIR}
 #   vigil::eigen  the headers that use Eigen (learn/gmm.hpp)
 #   vigil::io     vigil/io/image_file.hpp, which compiles stb_image into the including program
 include(cmake/vigil_backends.cmake)
+#   vigil::compiled  the heavy engines compiled once (docs/building.md), built only when linked
+set(VIGIL_COMPILED_SOURCE "${PROJECT_SOURCE_DIR}/src/vigil_compiled.cpp")
+include(cmake/vigil_compiled.cmake)
 
 install(TARGETS vigil EXPORT vigilTargets FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(VIGIL_CMAKE_DIR "${CMAKE_INSTALL_DATADIR}/cmake/vigil")  # arch-independent: header-only
@@ -35,7 +38,7 @@ configure_package_config_file(cmake/vigilConfig.cmake.in "${PROJECT_BINARY_DIR}/
 write_basic_package_version_file("${PROJECT_BINARY_DIR}/vigilConfigVersion.cmake"
                                  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES "${PROJECT_BINARY_DIR}/vigilConfig.cmake" "${PROJECT_BINARY_DIR}/vigilConfigVersion.cmake"
-              cmake/vigil_backends.cmake
+              cmake/vigil_backends.cmake cmake/vigil_compiled.cmake src/vigil_compiled.cpp
         DESTINATION ${VIGIL_CMAKE_DIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/vigil)
 

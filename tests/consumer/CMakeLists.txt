@@ -8,3 +8,9 @@ else()
 endif()
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE vigil::vigil)
+# The same two translation units that call the heavy engines, header-only and with the engines
+# compiled once (vigil::compiled, docs/building.md): both must build, link and print the same.
+add_executable(engines_header_only engines_a.cpp engines_b.cpp)
+target_link_libraries(engines_header_only PRIVATE vigil::vigil)
+add_executable(engines_compiled engines_a.cpp engines_b.cpp)
+target_link_libraries(engines_compiled PRIVATE vigil::compiled)

@@ -39,3 +39,26 @@
 #else
 #define VIGIL_ABI v0_noexcept
 #endif
+
+// VIGIL_SEPARATE_COMPILATION: 1 compiles the heavy engines once instead of in every translation
+// unit that calls them (docs/building.md): EPnP (geometry/epnp.hpp) and cascade detection
+// (haar/detect.hpp). Their headers then only declare the entry points; src/vigil_compiled.cpp
+// (CMake: vigil::compiled, which also sets this macro for whoever links it) defines them. The same
+// value in every translation unit of a program. 0, the default: header-only, everything inline.
+#ifndef VIGIL_SEPARATE_COMPILATION
+#define VIGIL_SEPARATE_COMPILATION 0
+#endif
+// VIGIL_ENGINE declares those entry points (inline, or not when compiled once); VIGIL_DEFINE_ENGINES
+// is 1 where their definitions (and the code behind them) are compiled: everywhere header-only, in
+// separate compilation only in the source that defines VIGIL_COMPILING_ENGINES.
+#if VIGIL_SEPARATE_COMPILATION
+#define VIGIL_ENGINE
+#ifdef VIGIL_COMPILING_ENGINES
+#define VIGIL_DEFINE_ENGINES 1
+#else
+#define VIGIL_DEFINE_ENGINES 0
+#endif
+#else
+#define VIGIL_ENGINE inline
+#define VIGIL_DEFINE_ENGINES 1
+#endif

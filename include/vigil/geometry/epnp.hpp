@@ -43,8 +43,10 @@
 #include "vigil/core/error.hpp"
 #include "vigil/core/geometry.hpp"
 #include "vigil/geometry/camera.hpp"
-#include "vigil/geometry/detail/decompositions.hpp"
 #include "vigil/geometry/matrix.hpp"
+#if VIGIL_DEFINE_ENGINES
+#include "vigil/geometry/detail/decompositions.hpp"
+#endif
 
 namespace vigil::inline VIGIL_ABI {
 
@@ -128,6 +130,39 @@ struct reprojection_summary {
     double max = 0;                  ///< largest distance
     std::size_t behind_camera = 0;   ///< points with Zs <= 0 (left out of mean, rms and max)
 };
+
+// The entry points. Header-only (the default) they are inline and defined below; with
+// VIGIL_SEPARATE_COMPILATION (vigil::compiled, docs/building.md) they are only declared here and
+// compiled once, in src/vigil_compiled.cpp.
+
+/// EPnP pose (see the top of this file) of n >= 4 object points seen at `image_points` (pixels)
+/// by a camera with intrinsics `k` (any skew; lens distortion must be removed beforehand).
+/// Throws vigil::error naming the problem for every case of pnp_failure.
+[[nodiscard]] VIGIL_ENGINE pnp_result solve_epnp(std::span<const vec3> object_points, std::span<const vec2> image_points,
+                                                 const intrinsics& k, const epnp_options& options = {});
+/// The same with image points as vigil::point<double> (e.g. landmarks from read_pts).
+[[nodiscard]] VIGIL_ENGINE pnp_result solve_epnp(std::span<const vec3> object_points,
+                                                 std::span<const point<double>> image_points, const intrinsics& k,
+                                                 const epnp_options& options = {});
+
+/// Like solve_epnp, but degenerate input gives no result (and `failure`, when given, says why)
+/// instead of an exception: for per-frame use, where a bad frame is expected now and then.
+[[nodiscard]] VIGIL_ENGINE std::optional<pnp_result> try_solve_epnp(std::span<const vec3> object_points,
+                                                                    std::span<const vec2> image_points,
+                                                                    const intrinsics& k, const epnp_options& options = {},
+                                                                    pnp_failure* failure = nullptr);
+[[nodiscard]] VIGIL_ENGINE std::optional<pnp_result> try_solve_epnp(std::span<const vec3> object_points,
+                                                                    std::span<const point<double>> image_points,
+                                                                    const intrinsics& k, const epnp_options& options = {},
+                                                                    pnp_failure* failure = nullptr);
+
+/// Pixel distances between K (R Pw + t) and the image points for a pose (points behind the camera
+/// are counted, not measured). Throws vigil::error when the arrays differ in length.
+[[nodiscard]] VIGIL_ENGINE reprojection_summary reprojection_error(std::span<const vec3> object_points,
+                                                                   std::span<const vec2> image_points,
+                                                                   const intrinsics& k, const extrinsics& pose);
+
+#if VIGIL_DEFINE_ENGINES
 
 namespace detail::epnp {
 
@@ -597,44 +632,33 @@ std::optional<pnp_result> try_solve(std::span<const vec3> object, std::span<cons
 
 }  // namespace detail::epnp
 
-/// EPnP pose (see the top of this file) of n >= 4 object points seen at `image_points` (pixels)
-/// by a camera with intrinsics `k` (any skew; lens distortion must be removed beforehand).
-/// Throws vigil::error naming the problem for every case of pnp_failure.
-[[nodiscard]] inline pnp_result solve_epnp(std::span<const vec3> object_points, std::span<const vec2> image_points,
-                                           const intrinsics& k, const epnp_options& options = {}) {
+VIGIL_ENGINE pnp_result solve_epnp(std::span<const vec3> object_points, std::span<const vec2> image_points,
+                                const intrinsics& k, const epnp_options& options) {
     return detail::epnp::solve_or_throw(object_points, image_points, k, options);
 }
-/// The same with image points as vigil::point<double> (e.g. landmarks from read_pts).
-[[nodiscard]] inline pnp_result solve_epnp(std::span<const vec3> object_points,
-                                           std::span<const point<double>> image_points, const intrinsics& k,
-                                           const epnp_options& options = {}) {
+VIGIL_ENGINE pnp_result solve_epnp(std::span<const vec3> object_points, std::span<const point<double>> image_points,
+                                const intrinsics& k, const epnp_options& options) {
     return detail::epnp::solve_or_throw(object_points, image_points, k, options);
 }
-
-/// Like solve_epnp, but degenerate input gives no result (and `failure`, when given, says why)
-/// instead of an exception: for per-frame use, where a bad frame is expected now and then.
-[[nodiscard]] inline std::optional<pnp_result> try_solve_epnp(std::span<const vec3> object_points,
-                                                              std::span<const vec2> image_points, const intrinsics& k,
-                                                              const epnp_options& options = {},
-                                                              pnp_failure* failure = nullptr) {
+VIGIL_ENGINE std::optional<pnp_result> try_solve_epnp(std::span<const vec3> object_points,
+                                                   std::span<const vec2> image_points, const intrinsics& k,
+                                                   const epnp_options& options, pnp_failure* failure) {
     return detail::epnp::try_solve(object_points, image_points, k, options, failure);
 }
-[[nodiscard]] inline std::optional<pnp_result> try_solve_epnp(std::span<const vec3> object_points,
-                                                              std::span<const point<double>> image_points,
-                                                              const intrinsics& k, const epnp_options& options = {},
-                                                              pnp_failure* failure = nullptr) {
+VIGIL_ENGINE std::optional<pnp_result> try_solve_epnp(std::span<const vec3> object_points,
+                                                   std::span<const point<double>> image_points, const intrinsics& k,
+                                                   const epnp_options& options, pnp_failure* failure) {
     return detail::epnp::try_solve(object_points, image_points, k, options, failure);
 }
-
-/// Pixel distances between K (R Pw + t) and the image points for a pose (points behind the camera
-/// are counted, not measured). Throws vigil::error when the arrays differ in length.
-[[nodiscard]] inline reprojection_summary reprojection_error(std::span<const vec3> object_points,
-                                                             std::span<const vec2> image_points, const intrinsics& k,
-                                                             const extrinsics& pose) {
+VIGIL_ENGINE reprojection_summary reprojection_error(std::span<const vec3> object_points,
+                                                  std::span<const vec2> image_points, const intrinsics& k,
+                                                  const extrinsics& pose) {
     if (object_points.size() != image_points.size())
         fail("reprojection_error: " + std::to_string(object_points.size()) + " object points but " +
              std::to_string(image_points.size()) + " image points");
     return detail::epnp::reproject(object_points, image_points, k, pose.rotation, pose.translation);
 }
+
+#endif  // VIGIL_DEFINE_ENGINES
 
 }  // namespace vigil::inline VIGIL_ABI
