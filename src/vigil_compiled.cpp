@@ -7,3 +7,4 @@
 #define VIGIL_COMPILING_ENGINES
 
 #include "vigil/geometry/epnp.hpp"
+#include "vigil/haar/detect.hpp"

@@ -61,6 +61,14 @@ struct window_result {
     double stage_sum = 0;
 };
 
+// The entry points (documented at their definitions): inline and defined below header-only; with
+// VIGIL_SEPARATE_COMPILATION only declared here and compiled once (docs/building.md).
+[[nodiscard]] VIGIL_ENGINE std::vector<detection> detect(const cascade& c, image_view<const gray8> image,
+                                                         const detect_params& params = {});
+[[nodiscard]] VIGIL_ENGINE window_result evaluate_window(const cascade& c, image_view<const gray8> image, point<int> at);
+
+#if VIGIL_DEFINE_ENGINES
+
 namespace detail::cascade_engine {
 
 inline int round_float(float v) { return static_cast<int>(std::nearbyint(v)); }
@@ -696,8 +704,7 @@ inline raw_list raw_windows(const cascade& c, image_view<const gray8> image, con
 /// smaller than the cascade window) gives an empty result. Throws vigil::error for an empty image
 /// or cascade, scale_factor <= 1, negative sizes or threads, or an ROI outside the image.
 /// const and stateless: safe to call from many threads on one cascade.
-[[nodiscard]] inline std::vector<detection> detect(const cascade& c, image_view<const gray8> image,
-                                                   const detect_params& params = {}) {
+VIGIL_ENGINE std::vector<detection> detect(const cascade& c, image_view<const gray8> image, const detect_params& params) {
     const image_view<const gray8> view = detail::cascade_engine::checked_input(c, image, params);
     const auto raw = detail::cascade_engine::raw_windows(c, view, params);
     const std::vector<grouped_rect> grouped = group_rectangles(raw.boxes, params.min_neighbors, group_eps, &raw.scores);
@@ -714,7 +721,7 @@ inline raw_list raw_windows(const cascade& c, image_view<const gray8> image, con
 /// The cascade at one window position of `image` at scale 1 (ROC curves, Sect. 5.5): computes
 /// the integral of the window's neighbourhood and evaluates every stage up to the rejecting one.
 /// Throws vigil::error when the window does not fit inside the image.
-[[nodiscard]] inline window_result evaluate_window(const cascade& c, image_view<const gray8> image, point<int> at) {
+VIGIL_ENGINE window_result evaluate_window(const cascade& c, image_view<const gray8> image, point<int> at) {
     if (c.empty()) fail("evaluate_window: the cascade is empty");
     const rect<int> win{at.x, at.y, c.window.width, c.window.height};
     require_inside(win, image.bounds(), "evaluate_window");
@@ -733,5 +740,7 @@ inline raw_list raw_windows(const cascade& c, image_view<const gray8> image, con
     if (r > 0) return {true, static_cast<int>(c.stages.size()) - 1, sum};
     return {false, -r, sum};
 }
+
+#endif  // VIGIL_DEFINE_ENGINES
 
 }  // namespace vigil::inline VIGIL_ABI
