@@ -3,12 +3,12 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>  // not <fstream>: its streams and locales cost every loader's includer ~0.3 s
-#include <filesystem>
+#include <cstdio>
 #include <span>
 #include <string>
 #include <string_view>
-#include <system_error>
+
+#include <sys/stat.h>  // stat (POSIX, and MSVC's CRT)
 
 #include "vigil/core/config.hpp"
 #include "vigil/core/error.hpp"
@@ -18,31 +18,29 @@ namespace vigil::inline VIGIL_ABI {
 /// The whole content of `path` (bytes, in a std::string: text parsers take it as it is, binary
 /// readers through bytes_of). Throws vigil::error "who: cannot open 'path': no such file" (or
 /// "not a regular file"), "who: cannot open 'path'" or "who: cannot read 'path'".
-[[nodiscard]] inline std::string read_file(const std::filesystem::path& path, std::string_view who) {
+/// The path is a narrow string, as the loaders take it; C stdio and stat, not <filesystem> and
+/// <fstream>, which would cost every translation unit that includes a loader ~0.5 s to parse.
+[[nodiscard]] inline std::string read_file(const std::string& path, std::string_view who) {
     const auto failed = [&](std::string_view what, std::string_view why = {}) {
         std::string m(who);
         m += ": ";
         m += what;
         m += ' ';
-        m += in_quotes(path.string());
+        m += in_quotes(path);
         if (!why.empty()) {
             m += ": ";
             m += why;
         }
         fail(m);
     };
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (!std::filesystem::exists(status)) failed("cannot open", "no such file");
-    if (!std::filesystem::is_regular_file(status)) failed("cannot open", "not a regular file");
-#ifdef _WIN32
-    std::FILE* in = _wfopen(path.c_str(), L"rb");
-#else
+    struct stat status {};
+    if (stat(path.c_str(), &status) != 0) failed("cannot open", "no such file");
+    if ((status.st_mode & S_IFMT) != S_IFREG) failed("cannot open", "not a regular file");
     std::FILE* in = std::fopen(path.c_str(), "rb");
-#endif
     if (!in) failed("cannot open");
     std::string bytes;
-    char buffer[65536];
+    bytes.reserve(static_cast<std::size_t>(status.st_size));
+    char buffer[4096];
     std::size_t got = 0;
     while ((got = std::fread(buffer, 1, sizeof buffer, in)) > 0) bytes.append(buffer, got);
     const bool bad = std::ferror(in) != 0;

@@ -73,7 +73,7 @@ namespace vigil::inline VIGIL_ABI {
 namespace detail {
 
 inline std::string read_image_bytes(const std::filesystem::path& path, const char* what) {
-    std::string bytes = read_file(path, what);
+    std::string bytes = read_file(path.string(), what);
     if (bytes.empty()) fail(std::string(what) + ": " + in_quotes(path.string()) + " is empty");
     return bytes;
 }

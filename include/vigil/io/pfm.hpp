@@ -121,7 +121,7 @@ struct pfm_header_reader {
 
 /// Reads a grey PFM file. Throws vigil::error when the file cannot be read or is malformed.
 [[nodiscard]] inline image<float> read_pfm(const std::filesystem::path& path) {
-    return parse_pfm(read_file(path, "read_pfm"), path.string());
+    return parse_pfm(read_file(path.string(), "read_pfm"), path.string());
 }
 
 /// The PFM bytes of a grey float image (little-endian, scale -1, rows bottom to top).

@@ -121,7 +121,7 @@ inline constexpr int pts_max_points = 100000;
 
 /// Reads a .pts file; throws vigil::error naming the file and line on any problem.
 [[nodiscard]] inline std::vector<point<double>> read_pts(const std::filesystem::path& path) {
-    return parse_pts(read_file(path, "read_pts"), in_quotes(path.string()));
+    return parse_pts(read_file(path.string(), "read_pts"), in_quotes(path.string()));
 }
 
 }  // namespace vigil::inline VIGIL_ABI
