@@ -411,45 +411,33 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
         initial[s][0] = den > 0 ? num / den : 0;
         start_n[s++] = 1;
     }
+    // The linearised system of the products b_ab = beta_a beta_b listed in `unknowns`: one row per
+    // pair of control points, one column per unknown.
+    using product = std::array<std::size_t, 2>;
+    const auto system_of = [&]<std::size_t U>(const std::array<product, U>& unknowns) {
+        fixed_matrix<double, pairs, U> l;
+        for (std::size_t p = 0; p < pairs; ++p)
+            for (std::size_t u = 0; u < U; ++u) l(p, u) = coefficient(p, unknowns[u][0], unknowns[u][1]);
+        return l;
+    };
     {  // N = 2: unknowns (b00, b01, b11), beta_0 = sqrt b00, beta_1 = sign(b01) sqrt b11
-        fixed_matrix<double, pairs, 3> l;
-        for (std::size_t p = 0; p < pairs; ++p) {
-            l(p, 0) = coefficient(p, 0, 0);
-            l(p, 1) = coefficient(p, 0, 1);
-            l(p, 2) = coefficient(p, 1, 1);
-        }
-        const vec3 x = dec::least_squares(l, rho);
+        const vec3 x = dec::least_squares(system_of(std::array{product{0, 0}, product{0, 1}, product{1, 1}}), rho);
         initial[s][0] = from_squares(x[0]);
         initial[s][1] = signed_root(x[1], x[2]);
         start_n[s++] = 2;
     }
     if constexpr (C == 4) {
         {  // N = 3: unknowns (b00, b01, b11, b02, b12, b22), six equations
-            fixed_matrix<double, 6, 6> l;
-            for (std::size_t p = 0; p < pairs; ++p) {
-                l(p, 0) = coefficient(p, 0, 0);
-                l(p, 1) = coefficient(p, 0, 1);
-                l(p, 2) = coefficient(p, 1, 1);
-                l(p, 3) = coefficient(p, 0, 2);
-                l(p, 4) = coefficient(p, 1, 2);
-                l(p, 5) = coefficient(p, 2, 2);
-            }
-            const fixed_vector<double, 6> x = dec::least_squares(l, rho);
+            const fixed_vector<double, 6> x = dec::least_squares(
+                system_of(std::array{product{0, 0}, product{0, 1}, product{1, 1}, product{0, 2}, product{1, 2}, product{2, 2}}), rho);
             initial[s][0] = from_squares(x[0]);
             initial[s][1] = signed_root(x[1], x[2]);
             initial[s][2] = signed_root(x[3], x[5]);
             start_n[s++] = 3;
         }
         {  // N = 3 as OpenCV: unknowns (b00, b01, b11, b02, b12), beta_2 = b02 / beta_0
-            fixed_matrix<double, 6, 5> l;
-            for (std::size_t p = 0; p < pairs; ++p) {
-                l(p, 0) = coefficient(p, 0, 0);
-                l(p, 1) = coefficient(p, 0, 1);
-                l(p, 2) = coefficient(p, 1, 1);
-                l(p, 3) = coefficient(p, 0, 2);
-                l(p, 4) = coefficient(p, 1, 2);
-            }
-            const fixed_vector<double, 5> x = dec::least_squares(l, rho);
+            const fixed_vector<double, 5> x = dec::least_squares(
+                system_of(std::array{product{0, 0}, product{0, 1}, product{1, 1}, product{0, 2}, product{1, 2}}), rho);
             initial[s][0] = from_squares(x[0]);
             initial[s][1] = signed_root(x[1], x[2]);
             initial[s][2] = initial[s][0] > 0 ? x[3] / initial[s][0] : 0;
