@@ -14,6 +14,14 @@
 #include "vigil/core/error.hpp"
 #include "vigil/geometry/matrix.hpp"
 
+// The products have compile-time trip counts of a few iterations, each with a zero test: the
+// compilers do not unroll such loops by themselves; fully unrolled they cost half.
+#if defined(__GNUC__) || defined(__clang__)
+#define VIGIL_KALMAN_UNROLL _Pragma("GCC unroll 16")
+#else
+#define VIGIL_KALMAN_UNROLL
+#endif
+
 namespace vigil::inline VIGIL_ABI {
 
 namespace detail {
@@ -60,63 +68,61 @@ constexpr bool all_finite(const fixed_matrix<T, R, C>& m) {
 }
 
 // Kalman models are sparse (the face tracker's A has 13 non-zeros of 49, H 3 of 21), and A and H
-// are public members of kalman_filter that a caller may change between steps: each step lists
-// their non-zero entries once (sparse_rows) and the products below visit only those. Each entry
-// still sums its products in the order of the dense product, so skipping changes no value but the
-// sign of an exact zero (P is finite: 0 * P is 0).
+// are public members of kalman_filter that a caller may change between steps. The products below
+// have compile-time sizes (the compiler unrolls them) and test each entry of A or H for zero
+// before using it: a model's pattern is the same every step, so the branch predictor learns it
+// and a zero costs a compare, not a product. Each entry still sums its products in the order of
+// the dense product, so skipping changes no value but the sign of an exact zero (P is finite:
+// 0 * P is 0).
 
-/// The non-zero entries of each row of an R x K matrix: column index and value.
-template <class T, std::size_t R, std::size_t K>
-struct sparse_rows {
-    std::size_t count[R]{};
-    std::size_t column[R][K]{};
-    T value[R][K]{};
-    constexpr explicit sparse_rows(const fixed_matrix<T, R, K>& a) {
-        for (std::size_t r = 0; r < R; ++r)
-            for (std::size_t k = 0; k < K; ++k) {
-                const T v = a(r, k);
-                column[r][count[r]] = k;  // written always, kept only when v != 0 (no branch)
-                value[r][count[r]] = v;
-                count[r] += v != T{} ? 1 : 0;
-            }
-    }
-};
-
-/// a * b, row by row over b (contiguous: vectorised).
+/// a * b, skipping a's zeros, row by row over b (contiguous: vectorised).
 template <class T, std::size_t R, std::size_t K, std::size_t C>
-constexpr fixed_matrix<T, R, C> sparse_product(const sparse_rows<T, R, K>& a, const fixed_matrix<T, K, C>& b) {
+constexpr fixed_matrix<T, R, C> sparse_product(const fixed_matrix<T, R, K>& a, const fixed_matrix<T, K, C>& b) {
     fixed_matrix<T, R, C> m{};
+    VIGIL_KALMAN_UNROLL
     for (std::size_t r = 0; r < R; ++r)
-        for (std::size_t n = 0; n < a.count[r]; ++n) {
-            const T v = a.value[r][n];
-            const std::size_t k = a.column[r][n];
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t k = 0; k < K; ++k) {
+            const T v = a(r, k);
+            if (v == T{}) continue;
+            VIGIL_KALMAN_UNROLL
             for (std::size_t c = 0; c < C; ++c) m(r, c) += v * b(k, c);
         }
     return m;
 }
-/// x * a^T.
+/// x * a^T, skipping a's zeros.
 template <class T, std::size_t R, std::size_t K, std::size_t C>
-constexpr fixed_matrix<T, R, C> transposed_sparse_product(const fixed_matrix<T, R, K>& x, const sparse_rows<T, C, K>& a) {
+constexpr fixed_matrix<T, R, C> transposed_sparse_product(const fixed_matrix<T, R, K>& x, const fixed_matrix<T, C, K>& a) {
     fixed_matrix<T, R, C> m{};
-    for (std::size_t r = 0; r < R; ++r)
-        for (std::size_t c = 0; c < C; ++c) {
-            T s{};
-            for (std::size_t n = 0; n < a.count[c]; ++n) s += x(r, a.column[c][n]) * a.value[c][n];
-            m(r, c) = s;
+    VIGIL_KALMAN_UNROLL
+    for (std::size_t c = 0; c < C; ++c)
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t k = 0; k < K; ++k) {
+            const T v = a(c, k);
+            if (v == T{}) continue;
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t r = 0; r < R; ++r) m(r, c) += x(r, k) * v;
         }
     return m;
 }
 /// x * a^T + q for a symmetric result: the upper triangle, mirrored.
 template <class T, std::size_t N, std::size_t K>
-constexpr fixed_matrix<T, N, N> symmetric_product(const fixed_matrix<T, N, K>& x, const sparse_rows<T, N, K>& a,
+constexpr fixed_matrix<T, N, N> symmetric_product(const fixed_matrix<T, N, K>& x, const fixed_matrix<T, N, K>& a,
                                                  const fixed_matrix<T, N, N>& q) {
-    fixed_matrix<T, N, N> m{};
-    for (std::size_t i = 0; i < N; ++i)
-        for (std::size_t j = i; j < N; ++j) {
-            T s{};
-            for (std::size_t n = 0; n < a.count[j]; ++n) s += x(i, a.column[j][n]) * a.value[j][n];
-            m(i, j) = m(j, i) = s + q(i, j);
+    fixed_matrix<T, N, N> m{};  // the upper triangle accumulated, stored transposed (m(j, i), i <= j)
+    VIGIL_KALMAN_UNROLL
+    for (std::size_t j = 0; j < N; ++j)
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t k = 0; k < K; ++k) {
+            const T v = a(j, k);
+            if (v == T{}) continue;
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t i = 0; i <= j; ++i) m(j, i) += x(i, k) * v;
         }
+    VIGIL_KALMAN_UNROLL
+    for (std::size_t j = 0; j < N; ++j)
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i <= j; ++i) m(i, j) = m(j, i) = m(j, i) + q(i, j);
     return m;
 }
 
@@ -148,13 +154,13 @@ public:
     state_matrix covariance = state_matrix::identity();  ///< P
 
     /// Time update without control, Eq. 4.94-4.95: x- = A x+, P- = A P+ A^T + Q.
-    constexpr void predict() { propagate(detail::sparse_rows<T, State, State>(transition)); }
+    constexpr void predict() { propagate(); }
     /// Time update with control input u: x- = A x+ + B u.
     constexpr void predict(const control_vector& u)
         requires(Control > 0)
     {
         if (!detail::all_finite(u)) fail("kalman_filter::predict: control input is not finite");
-        propagate(detail::sparse_rows<T, State, State>(transition));
+        propagate();
         state = state + control * u;
     }
 
@@ -184,7 +190,7 @@ private:
     /// The update; nullptr, or the message of the failure (the filter then unchanged).
     constexpr const char* update_or_failure(const measurement_vector& z) {
         if (!detail::all_finite(z)) return "kalman_filter::update: measurement is not finite";
-        const detail::sparse_rows<T, Measurement, State> h(measurement);
+        const measurement_matrix& h = measurement;
         const fixed_matrix<T, Measurement, State> hp = detail::sparse_product(h, covariance);  // H P
         const measurement_covariance s = detail::symmetric_product(hp, h, measurement_noise);  // H P H^T + R
         // K^T = S^-1 H P (S and P symmetric).
@@ -194,30 +200,88 @@ private:
             case detail::solve_failure::singular: return "kalman_filter::update: innovation covariance H P H^T + R is singular";
             case detail::solve_failure::none: break;
         }
-        const gain_matrix k = transpose(kt);
         innovation_ = z - detail::sparse_product(h, state);
-        state = state + k * innovation_;
         // Joseph form, P+ = L P L^T + K R K^T with L = I - K H, associated so that it costs no more
         // than Eq. 4.98: L P = P - K (H P); L P L^T = L P - (L P H^T) K^T; so
         // P+ = L P + (K R - L P H^T) K^T, the upper triangle computed and mirrored (exactly
         // symmetric). The bracket is the gain equation's residual K S - P H^T: its first-order
-        // terms in a rounding error of K cancel, as in the Joseph form written out.
-        const state_matrix lp = covariance - k * hp;
-        const gain_matrix correction = k * measurement_noise - detail::transposed_sparse_product(lp, h);
-        state_matrix next{};
-        for (std::size_t i = 0; i < State; ++i)
-            for (std::size_t j = i; j < State; ++j) {
-                T c{};
-                for (std::size_t m = 0; m < Measurement; ++m) c += correction(i, m) * kt(m, j);
-                next(i, j) = next(j, i) = lp(i, j) + c;
+        // terms in a rounding error of K cancel, as in the Joseph form written out. Everything is
+        // written with K^T (rows contiguous), K itself only stored for gain().
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i < State; ++i) {
+            T dx{};
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t m = 0; m < Measurement; ++m) dx += kt(m, i) * innovation_[m];
+            state[i] += dx;
+        }
+        state_matrix lp;  // L P = P - K (H P)
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i < State; ++i) {
+            T row[State]{};
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t m = 0; m < Measurement; ++m) {
+                const T kim = kt(m, i);
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t j = 0; j < State; ++j) row[j] += kim * hp(m, j);
             }
-        covariance = next;
-        gain_ = k;
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t j = 0; j < State; ++j) lp(i, j) = covariance(i, j) - row[j];
+        }
+        // (K R - L P H^T)^T, rows contiguous; R and H with their zeros skipped
+        fixed_matrix<T, Measurement, State> kr{}, lph{};
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t m = 0; m < Measurement; ++m) {
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t c = 0; c < Measurement; ++c) {
+                const T v = measurement_noise(c, m);
+                if (v == T{}) continue;
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t i = 0; i < State; ++i) kr(m, i) += kt(c, i) * v;
+            }
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t k = 0; k < State; ++k) {
+                const T v = h(m, k);
+                if (v == T{}) continue;
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t i = 0; i < State; ++i) lph(m, i) += lp(i, k) * v;
+            }
+        }
+        const fixed_matrix<T, Measurement, State> correction = kr - lph;
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i < State; ++i) {
+            T c[State]{};
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t m = 0; m < Measurement; ++m) {
+                const T cim = correction(m, i);
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t j = i; j < State; ++j) c[j] += cim * kt(m, j);
+            }
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t j = i; j < State; ++j) covariance(i, j) = covariance(j, i) = lp(i, j) + c[j];
+        }
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i < State; ++i)
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t m = 0; m < Measurement; ++m) gain_(i, m) = kt(m, i);
         return nullptr;
     }
-    constexpr void propagate(const detail::sparse_rows<T, State, State>& a) {  // x = A x, P = A P A^T + Q
-        state = detail::sparse_product(a, state);
-        covariance = detail::symmetric_product(detail::sparse_product(a, covariance), a, process_noise);
+    constexpr void propagate() {  // x = A x, P = A P A^T + Q
+        // B = A P and A x in one pass over A's non-zeros, then P = B A^T + Q (upper triangle)
+        const state_matrix& a = transition;
+        state_matrix b{};
+        state_vector x{};
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t r = 0; r < State; ++r)
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t k = 0; k < State; ++k) {
+                const T v = a(r, k);
+                if (v == T{}) continue;
+                x[r] += v * state[k];
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t c = 0; c < State; ++c) b(r, c) += v * covariance(k, c);
+            }
+        state = x;
+        covariance = detail::symmetric_product(b, a, process_noise);
     }
 
     measurement_vector innovation_{};
