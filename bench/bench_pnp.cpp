@@ -1,18 +1,22 @@
 // bench_pnp: vigil::solve_epnp against cv::solvePnP(..., SOLVEPNP_EPNP) on the same synthetic scenes
 // (n = 5 (the book's EP5P), 6, 20, 68, 200 points in [-1, 1]^3, random pose 3..7 units in front of
-// an 800 px camera, 1 px Gaussian pixel noise), single thread. Prints the median time per call of
-// repeated runs, the ratio OpenCV / vigil, and how well the poses agree (with each other and with
-// the generating pose). Usage: bench_pnp [scenes per n (default 200)] [runs (default 15)]
+// an 800 px camera, 1 px Gaussian pixel noise), single thread, through the bench harness (thread CPU
+// time, interleaved batches, median [min, max] of the per-batch ratios). A unit is one solve per
+// scene of the case (200 scenes): the times shown are for 200 solves. Outputs: the median angle between
+// the two rotations and each side's median angle to the generating rotation; DIFFERENT when
+// vigil's median error exceeds OpenCV's by more than 10% (+0.01 degrees).
+//   bench_pnp [harness options: --batches N --batch-seconds S --fresh --case n=5]
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <string>
+#include <memory>
 #include <random>
 #include <utility>
 #include <vector>
 #include <vigil/geometry/epnp.hpp>
 
+#include "harness.hpp"
 #include "pnp_scene.hpp"
 
 #if VIGIL_HAVE_OPENCV
@@ -40,74 +44,68 @@ struct scene : vigil_test::pnp_scene {
 #endif
 };
 
-double median(std::vector<double> v) {
+double median_of(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
-}
-template <class F>
-double seconds(F&& f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    const int scenes_per_n = argc > 1 ? std::max(1, std::atoi(argv[1])) : 200;
-    const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 15;
+    vigil_bench::harness h(argc, argv, "bench_pnp: vigil::solve_epnp vs cv::solvePnP(SOLVEPNP_EPNP), a call = 200 scenes (us per call / 200 = per solve)");
+    constexpr int scenes_per_n = 200;
     const intrinsics k = vigil_test::pnp_test_camera;
 #if VIGIL_HAVE_OPENCV
     cv::setNumThreads(1);
     const cv::Mat km = (cv::Mat_<double>(3, 3) << k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-#else
-    std::printf("OpenCV not installed: timing vigil only\n");
 #endif
-    std::printf("%5s %12s %12s %8s %14s %14s %14s %14s\n", "n", "vigil us", "opencv us", "ratio", "med |dR| deg",
-                "max |dR| deg", "vigil err deg", "opencv err deg");
     std::mt19937_64 rng(2026);
     for (const std::size_t n : {5u, 6u, 20u, 68u, 200u}) {
-        std::vector<scene> scenes;
+        std::vector<scene> scenes;  // drawn for every n (also when filtered out: the same scenes for --case)
         for (int i = 0; i < scenes_per_n; ++i) scenes.emplace_back(vigil_test::make_pnp_scene(rng, n, false, 1.0, k));
-        std::vector<pnp_result> ours(scenes.size());
-        std::vector<double> ours_times, cv_times;
-        for (int run = 0; run < runs; ++run) {
-            ours_times.push_back(seconds([&] {
-                for (std::size_t i = 0; i < scenes.size(); ++i) ours[i] = solve_epnp(scenes[i].object, scenes[i].image, k);
-            }));
-        }
+        h.add("n=" + std::to_string(n), [&scenes, &k
 #if VIGIL_HAVE_OPENCV
-        std::vector<cv::Mat> rvecs(scenes.size()), tvecs(scenes.size());
-        for (int run = 0; run < runs; ++run) {
-            cv_times.push_back(seconds([&] {
-                for (std::size_t i = 0; i < scenes.size(); ++i)
-                    cv::solvePnP(scenes[i].cv_object, scenes[i].cv_image, km, cv::noArray(), rvecs[i], tvecs[i], false,
-                                 cv::SOLVEPNP_EPNP);
-            }));
-        }
-        std::vector<double> between, ours_err, cv_err;
-        for (std::size_t i = 0; i < scenes.size(); ++i) {
-            cv::Mat r;
-            cv::Rodrigues(rvecs[i], r);
-            mat3 rc;
-            for (int a = 0; a < 3; ++a)
-                for (int b = 0; b < 3; ++b) rc(static_cast<std::size_t>(a), static_cast<std::size_t>(b)) = r.at<double>(a, b);
-            between.push_back(rotation_angle(ours[i].rotation, rc));
-            ours_err.push_back(rotation_angle(ours[i].rotation, scenes[i].rotation));
-            cv_err.push_back(rotation_angle(rc, scenes[i].rotation));
-        }
-        const double deg = 180 / 3.14159265358979323846;
-        const double t_ours = median(ours_times) / static_cast<double>(scenes.size()) * 1e6;
-        const double t_cv = median(cv_times) / static_cast<double>(scenes.size()) * 1e6;
-        std::printf("%5zu %12.2f %12.2f %8.2f %14.4f %14.4f %14.4f %14.4f\n", n, t_ours, t_cv, t_cv / t_ours,
-                    median(between) * deg, *std::max_element(between.begin(), between.end()) * deg,
-                    median(ours_err) * deg, median(cv_err) * deg);
-#else
-        std::printf("%5zu %12.2f\n", n, median(ours_times) / static_cast<double>(scenes.size()) * 1e6);
+                                         , &km
 #endif
+        ] {
+            vigil_bench::bench_case c;
+            auto ours = std::make_shared<std::vector<pnp_result>>(scenes.size());
+            c.ours.push_back({"solve_epnp", [&scenes, &k, ours] {
+                                  for (std::size_t i = 0; i < scenes.size(); ++i)
+                                      (*ours)[i] = solve_epnp(scenes[i].object, scenes[i].image, k);
+                              }});
+#if VIGIL_HAVE_OPENCV
+            auto rvecs = std::make_shared<std::vector<cv::Mat>>(scenes.size());
+            auto tvecs = std::make_shared<std::vector<cv::Mat>>(scenes.size());
+            c.peer = {"cv::solvePnP", [&scenes, &km, rvecs, tvecs] {
+                          for (std::size_t i = 0; i < scenes.size(); ++i)
+                              cv::solvePnP(scenes[i].cv_object, scenes[i].cv_image, km, cv::noArray(), (*rvecs)[i],
+                                           (*tvecs)[i], false, cv::SOLVEPNP_EPNP);
+                      }};
+            c.outputs = [&scenes, ours, rvecs] {
+                std::vector<double> between, ours_err, cv_err;
+                for (std::size_t i = 0; i < scenes.size(); ++i) {
+                    cv::Mat r;
+                    cv::Rodrigues((*rvecs)[i], r);
+                    mat3 rc;
+                    for (int a = 0; a < 3; ++a)
+                        for (int b = 0; b < 3; ++b) rc(std::size_t(a), std::size_t(b)) = r.at<double>(a, b);
+                    between.push_back(rotation_angle((*ours)[i].rotation, rc));
+                    ours_err.push_back(rotation_angle((*ours)[i].rotation, scenes[i].rotation));
+                    cv_err.push_back(rotation_angle(rc, scenes[i].rotation));
+                }
+                const double deg = 180 / 3.14159265358979323846;
+                const double e_ours = median_of(ours_err) * deg, e_cv = median_of(cv_err) * deg;
+                char text[160];
+                std::snprintf(text, sizeof text, "%serr vigil %.4f, OpenCV %.4f deg; median |dR| %.4f deg",
+                              e_ours > 1.1 * e_cv + 0.01 ? "DIFFERENT: " : "", e_ours, e_cv, median_of(between) * deg);
+                return std::string(text);
+            };
+#else
+            c.note = "OpenCV not installed: vigil's time only";
+#endif
+            return c;
+        });
     }
-    std::printf("ratio = OpenCV time / vigil time (median of %d runs over %d scenes each); |dR| = angle between the\n"
-                "two rotations; err = median angle to the generating rotation (1 px noise).\n",
-                runs, scenes_per_n);
-    return 0;
+    return h.finish();
 }

@@ -321,28 +321,53 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
         betas best = beta;
         double best_residual = std::numeric_limits<double>::infinity();
         for (int iteration = 0; iteration <= options.gauss_newton_iterations; ++iteration) {
-            vector_p residual;
-            fixed_matrix<double, pairs, C> jacobian;
+            // plain loops on arrays (the fixed_matrix expressions made temporaries): the same sums
+            // in the same order, so the same values
+            double residual[pairs], jacobian[pairs][C], size2 = 0;
             for (std::size_t p = 0; p < pairs; ++p) {
-                vec3 d{};
-                for (std::size_t a = 0; a < C; ++a) d = d + beta[a] * dv[a][p];
-                residual[p] = rho[p] - dot(d, d);
-                for (std::size_t a = 0; a < C; ++a) jacobian(p, a) = 2 * dot(d, dv[a][p]);
+                double d[3] = {0, 0, 0};
+                for (std::size_t a = 0; a < C; ++a)
+                    for (std::size_t i = 0; i < 3; ++i) d[i] += beta[a] * dv[a][p][i];
+                double dd = 0;
+                for (std::size_t i = 0; i < 3; ++i) dd += d[i] * d[i];
+                residual[p] = rho[p] - dd;
+                size2 += residual[p] * residual[p];
+                for (std::size_t a = 0; a < C; ++a) {
+                    double j = 0;
+                    for (std::size_t i = 0; i < 3; ++i) j += d[i] * dv[a][p][i];
+                    jacobian[p][a] = 2 * j;
+                }
             }
-            const double size = norm(residual);
+            const double size = std::sqrt(size2);
             if (!std::isfinite(size)) break;
+            // Converged when a step lowers the residual, but by less than 1e-9 of it: with noisy
+            // points the minimum is not zero and Gauss-Newton approaches it linearly (the betas
+            // then change by less than about sqrt(1e-9) of the minimum's scale). A step that
+            // raises the residual does not stop the iteration: from a poor start Gauss-Newton
+            // often climbs before it converges.
+            const bool stalled = size < best_residual && size > best_residual * (1 - 1e-9);
             if (size < best_residual) {
                 best_residual = size;
                 best = beta;
             }
-            if (iteration == options.gauss_newton_iterations) break;
-            const fixed_matrix<double, C, C> jt_j = transpose(jacobian) * jacobian;
-            fixed_matrix<double, C, C> normal = jt_j;
+            if (iteration == options.gauss_newton_iterations || stalled) break;
+            fixed_matrix<double, C, C> normal;  // J^T J, symmetric: the upper triangle mirrored
+            betas gradient;                     // J^T r
             double trace = 0;
-            for (std::size_t a = 0; a < C; ++a) trace += jt_j(a, a);
+            for (std::size_t a = 0; a < C; ++a) {
+                for (std::size_t b = a; b < C; ++b) {
+                    double t = 0;
+                    for (std::size_t p = 0; p < pairs; ++p) t += jacobian[p][a] * jacobian[p][b];
+                    normal(a, b) = normal(b, a) = t;
+                }
+                double g = 0;
+                for (std::size_t p = 0; p < pairs; ++p) g += jacobian[p][a] * residual[p];
+                gradient[a] = g;
+                trace += normal(a, a);
+            }
             for (std::size_t a = 0; a < C; ++a) normal(a, a) += 1e-14 * trace + std::numeric_limits<double>::min();
             betas step;
-            if (!dec::cholesky_solve(normal, transpose(jacobian) * residual, step)) break;
+            if (!dec::cholesky_solve(normal, gradient, step)) break;
             if (!all_finite(step)) break;
             beta = beta + step;
             // converged: Gauss-Newton near a zero-residual solution converges quadratically, the
@@ -475,9 +500,10 @@ bool solve_with_control_points(std::span<const vec3> object, std::span<const Ima
         if (!all_finite(initial[i])) continue;
         const betas beta = refine(initial[i]);
         if (!all_finite(beta)) continue;
-        bool seen = false;  // different starts often reach the same betas (up to the sign)
+        bool seen = false;  // different starts often reach the same betas (up to the sign; within the
+                            // convergence test's reach, 1e-6)
         for (std::size_t j = 0; j < tried_count && !seen; ++j)
-            seen = std::min(norm(beta - tried[j]), norm(beta + tried[j])) <= 1e-12 * norm(beta);
+            seen = std::min(norm(beta - tried[j]), norm(beta + tried[j])) <= 1e-6 * norm(beta);
         if (seen) continue;
         tried[tried_count++] = beta;
         const candidate c = pose_from(beta, start_n[i]);
