@@ -5,21 +5,24 @@
 //   RGB->HSV 8-bit, RGB->grey  on the six 1280x720 udacity frames
 //   resize INTER_LINEAR        640x480 grey -> scale 1/1.2 (533x400), when vigil/core/resize.hpp exists
 //   resize INTER_LINEAR_EXACT  the same (the cascade pyramid's resize), and 640x480 -> 800x600
-// Each line: OpenCV and vigil median times over the repetitions (the two interleaved, so that
-// machine noise hits both alike), the ratio OpenCV / vigil, and the goal where one is set.
-// Usage: bench_core [--reps N] [data folder]   (default 31 repetitions; data: VIGIL_DATA or
-// ../shared/data). Under valgrind --tool=callgrind use --reps 1 and compare the inclusive
-// instruction counts of the run_cv_* and run_vigil_* functions.
+// Through the bench harness (bench/harness.hpp): thread CPU time, OpenCV and vigil in interleaved
+// batches, median [min, max] of the per-batch ratios OpenCV / vigil; the goal, where one is set,
+// in the case's note.
+// Usage: bench_core [harness options: --batches N --batch-seconds S --case NAME --fresh] [data folder]
+// (data: VIGIL_DATA or ../shared/data). Under valgrind --tool=callgrind use --batches 1
+// --batch-seconds 0.01 and compare the inclusive instruction counts of the run_cv_* and
+// run_vigil_* functions.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <utility>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "harness.hpp"
 #include "vigil/core/color.hpp"
 #include "vigil/core/image.hpp"
 #include "vigil/core/integral.hpp"
@@ -38,39 +41,10 @@
 namespace {
 
 namespace fs = std::filesystem;
-using clock_type = std::chrono::steady_clock;
 using namespace vigil;
 
-int repetitions = 31;
-bool all_identical = true;
-
-struct timing {
-    double peer_ms, vigil_ms;
-};
-
-/// Runs peer and vigil alternately `repetitions` times; medians of each.
-template <class P, class V>
-timing time_both(P peer, V ours) {
-    std::vector<double> a, b;
-    for (int i = 0; i < repetitions; ++i) {
-        auto t0 = clock_type::now();
-        peer();
-        auto t1 = clock_type::now();
-        ours();
-        auto t2 = clock_type::now();
-        a.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-        b.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-    }
-    std::sort(a.begin(), a.end());
-    std::sort(b.begin(), b.end());
-    return {a[a.size() / 2], b[b.size() / 2]};
-}
-
-void report(const char* what, timing t, bool identical, const char* goal) {
-    std::printf("%-44s opencv %8.3f ms  vigil %8.3f ms  ratio %5.2fx  %s%s\n", what, t.peer_ms, t.vigil_ms,
-                t.peer_ms / t.vigil_ms, identical ? "identical" : "MISMATCH", goal);
-    if (!identical) all_identical = false;
-}
+/// The outputs column: "identical" or "DIFFERENT" (which fails the bench).
+std::string verdict(bool identical) { return identical ? "identical" : "DIFFERENT from OpenCV"; }
 
 /// True when the cv::Mat and the vigil image hold the same bytes row by row.
 template <class T>
@@ -140,19 +114,14 @@ const char* path_name() {
 }  // namespace
 
 int main(int argc, char** argv) {
+    vigil_bench::harness h(argc, argv, std::string("bench_core: core kernels vs OpenCV ") + CV_VERSION + ", 1 thread; vigil kernels: " + path_name());
     fs::path data;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--reps" && i + 1 < argc) repetitions = std::max(1, std::atoi(argv[++i]));
-        else data = a;
-    }
+    if (!h.arguments().empty()) data = h.arguments().front();
     if (data.empty()) {
         const char* env = std::getenv("VIGIL_DATA");
         data = env && *env ? fs::path(env) : fs::path(VIGIL_DATA_DEFAULT);
     }
     cv::setNumThreads(1);
-    std::printf("bench_core: OpenCV %s, 1 thread; vigil kernels: %s; median of %d runs each\n", CV_VERSION,
-                path_name(), repetitions);
 
     // --- inputs
     std::vector<cv::Mat> rgb;
@@ -171,80 +140,100 @@ int main(int argc, char** argv) {
     cv::cvtColor(rgb[0], grey_full, cv::COLOR_RGB2GRAY);
     cv::resize(grey_full, vga, cv::Size(640, 480), 0, 0, cv::INTER_AREA);
     const auto g = view_of<gray8>(vga);
-    std::printf("inputs: %zu udacity frames %dx%d; integral/resize on %dx%d grey\n", rgb.size(), rgb[0].cols,
-                rgb[0].rows, vga.cols, vga.rows);
 
     // --- integral images
-    {
-        cv::Mat cs;
-        image<std::int32_t> s(641, 481);
-        const auto t = time_both([&] { run_cv_integral_sum(vga, cs); }, [&] { run_vigil_integral_sum(g, s); });
-        report("integral sum 8U->32S, 640x480", t, same(cs, s.cview()), "");
-    }
-    {
-        cv::Mat cs, cq;
-        image<std::int32_t> s(641, 481);
-        image<double> q(641, 481);
-        const auto t =
-            time_both([&] { run_cv_integral_sq(vga, cs, cq); }, [&] { run_vigil_integral_sq(g, s, q); });
-        report("integral sum+sqsum 32S+64F, 640x480", t, same(cs, s.cview()) && same(cq, q.cview()), "  (goal >= 4x)");
-    }
-    {
-        cv::Mat cs, cq, ct;
-        image<std::int32_t> s(641, 481), tl(641, 481);
-        image<double> q(641, 481);
-        const auto t = time_both([&] { run_cv_integral_tilted(vga, cs, cq, ct); },
-                                 [&] { run_vigil_integral_tilted(g, s, q, tl); });
-        report("integral sum+sqsum+tilted, 640x480", t,
-               same(cs, s.cview()) && same(cq, q.cview()) && same(ct, tl.cview()), "");
-    }
+    h.add("integral sum 8U->32S, 640x480", [&] {
+        auto cs = std::make_shared<cv::Mat>();
+        auto s = std::make_shared<image<std::int32_t>>(641, 481);
+        vigil_bench::bench_case c;
+        c.peer = {"OpenCV", [&vga, cs] { run_cv_integral_sum(vga, *cs); }};
+        c.ours = {{"integral", [g, s] { run_vigil_integral_sum(g, *s); }}};
+        c.outputs = [cs, s] { return verdict(same(*cs, s->cview())); };
+        return c;
+    });
+    h.add("integral sum+sqsum 32S+64F", [&] {
+        auto cs = std::make_shared<cv::Mat>(), cq = std::make_shared<cv::Mat>();
+        auto s = std::make_shared<image<std::int32_t>>(641, 481);
+        auto q = std::make_shared<image<double>>(641, 481);
+        vigil_bench::bench_case c;
+        c.peer = {"OpenCV", [&vga, cs, cq] { run_cv_integral_sq(vga, *cs, *cq); }};
+        c.ours = {{"integral", [g, s, q] { run_vigil_integral_sq(g, *s, *q); }}};
+        c.outputs = [cs, cq, s, q] { return verdict(same(*cs, s->cview()) && same(*cq, q->cview())); };
+        c.note = "goal >= 4x";
+        return c;
+    });
+    h.add("integral sum+sqsum+tilted", [&] {
+        auto cs = std::make_shared<cv::Mat>(), cq = std::make_shared<cv::Mat>(), ct = std::make_shared<cv::Mat>();
+        auto s = std::make_shared<image<std::int32_t>>(641, 481), t = std::make_shared<image<std::int32_t>>(641, 481);
+        auto q = std::make_shared<image<double>>(641, 481);
+        vigil_bench::bench_case c;
+        c.peer = {"OpenCV", [&vga, cs, cq, ct] { run_cv_integral_tilted(vga, *cs, *cq, *ct); }};
+        c.ours = {{"integral", [g, s, q, t] { run_vigil_integral_tilted(g, *s, *q, *t); }}};
+        c.outputs = [cs, cq, ct, s, q, t] {
+            return verdict(same(*cs, s->cview()) && same(*cq, q->cview()) && same(*ct, t->cview()));
+        };
+        return c;
+    });
 
     // --- colour
-    {
-        std::vector<cv::Mat> cv_out(rgb.size());
-        std::vector<image<hsv8>> out;
-        for (const auto& m : rgb) out.emplace_back(m.cols, m.rows);
-        const auto t = time_both([&] { run_cv_hsv(rgb, cv_out); }, [&] { run_vigil_hsv(rgb, out); });
-        bool ok = true;
-        for (std::size_t i = 0; i < rgb.size(); ++i) ok = ok && same(cv_out[i], out[i].cview());
-        report("RGB->HSV 8-bit, 6 frames 1280x720", t, ok, "  (goal >= 1.5x)");
-    }
-    {
-        std::vector<cv::Mat> cv_out(rgb.size());
-        std::vector<image<gray8>> out;
-        for (const auto& m : rgb) out.emplace_back(m.cols, m.rows);
-        const auto t = time_both([&] { run_cv_gray(rgb, cv_out); }, [&] { run_vigil_gray(rgb, out); });
-        bool ok = true;
-        for (std::size_t i = 0; i < rgb.size(); ++i) ok = ok && same(cv_out[i], out[i].cview());
-        report("RGB->grey 8-bit, 6 frames 1280x720", t, ok, "");
-    }
+    h.add("RGB->HSV 8-bit, 6 x 1280x720", [&] {
+        auto cv_out = std::make_shared<std::vector<cv::Mat>>(rgb.size());
+        auto out = std::make_shared<std::vector<image<hsv8>>>();
+        for (const auto& m : rgb) out->emplace_back(m.cols, m.rows);
+        vigil_bench::bench_case c;
+        c.peer = {"OpenCV", [&rgb, cv_out] { run_cv_hsv(rgb, *cv_out); }};
+        c.ours = {{"to_hsv", [&rgb, out] { run_vigil_hsv(rgb, *out); }}};
+        c.outputs = [cv_out, out] {
+            bool ok = true;
+            for (std::size_t i = 0; i < out->size(); ++i) ok = ok && same((*cv_out)[i], (*out)[i].cview());
+            return verdict(ok);
+        };
+        c.note = "goal >= 1.5x";
+        return c;
+    });
+    h.add("RGB->grey 8-bit, 6 x 1280x720", [&] {
+        auto cv_out = std::make_shared<std::vector<cv::Mat>>(rgb.size());
+        auto out = std::make_shared<std::vector<image<gray8>>>();
+        for (const auto& m : rgb) out->emplace_back(m.cols, m.rows);
+        vigil_bench::bench_case c;
+        c.peer = {"OpenCV", [&rgb, cv_out] { run_cv_gray(rgb, *cv_out); }};
+        c.ours = {{"to_gray", [&rgb, out] { run_vigil_gray(rgb, *out); }}};
+        c.outputs = [cv_out, out] {
+            bool ok = true;
+            for (std::size_t i = 0; i < out->size(); ++i) ok = ok && same((*cv_out)[i], (*out)[i].cview());
+            return verdict(ok);
+        };
+        return c;
+    });
 
     // --- resize
 #if VIGIL_BENCH_RESIZE
     // cv::resize(src, dst, Size(), 1/1.2, 1/1.2) picks 533x400 but maps with the given factor; the
     // cascade pyramid passes the size, so both sides get the explicit size here. 800x600 is an
     // upscale: each source row serves several output rows.
-    for (const auto& [size, goal] : {std::pair{cv::Size(533, 400), "  (goal >= 1x)"}, std::pair{cv::Size(800, 600), ""}}) {
-        cv::Mat cv_out;
-        image<gray8> out(size.width, size.height);
-        char label[96];
-        const auto t = time_both([&] { run_cv_resize(vga, cv_out, size); }, [&] { run_vigil_resize(g, out); });
-        std::snprintf(label, sizeof label, "resize INTER_LINEAR 640x480 -> %dx%d", size.width, size.height);
-        report(label, t, same(cv_out, out.cview()), goal);
-        const auto te =
-            time_both([&] { run_cv_resize_exact(vga, cv_out, size); }, [&] { run_vigil_resize_exact(g, out); });
-        std::snprintf(label, sizeof label, "resize INTER_LINEAR_EXACT 640x480 -> %dx%d", size.width, size.height);
-        report(label, te, same(cv_out, out.cview()), goal);
-    }
-#else
-    std::printf("resize: skipped, vigil/core/resize.hpp is not in this tree\n");
+    for (const cv::Size size : {cv::Size(533, 400), cv::Size(800, 600)})
+        for (const bool exact : {false, true}) {
+            char label[96];
+            std::snprintf(label, sizeof label, "resize %s -> %dx%d", exact ? "LINEAR_EXACT" : "LINEAR", size.width,
+                          size.height);
+            h.add(label, [&vga, g, size, exact] {
+                auto cv_out = std::make_shared<cv::Mat>();
+                auto out = std::make_shared<image<gray8>>(size.width, size.height);
+                vigil_bench::bench_case c;
+                if (exact) {
+                    c.peer = {"OpenCV", [&vga, cv_out, size] { run_cv_resize_exact(vga, *cv_out, size); }};
+                    c.ours = {{"resize_linear_exact", [g, out] { run_vigil_resize_exact(g, *out); }}};
+                } else {
+                    c.peer = {"OpenCV", [&vga, cv_out, size] { run_cv_resize(vga, *cv_out, size); }};
+                    c.ours = {{"resize_linear", [g, out] { run_vigil_resize(g, *out); }}};
+                }
+                c.outputs = [cv_out, out] { return verdict(same(*cv_out, out->cview())); };
+                if (size.width == 533) c.note = "goal >= 1x";
+                return c;
+            });
+        }
 #endif
-
-    if (!all_identical) {
-        std::fprintf(stderr, "bench_core: FAILED, outputs differ from OpenCV\n");
-        return 1;
-    }
-    return 0;
+    return h.finish();
 }
 
 #else

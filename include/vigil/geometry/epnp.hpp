@@ -101,7 +101,8 @@ struct epnp_options {
     /// The same ratio for the image points (in pixels): below it, pnp_failure::collinear_image_points.
     double image_collinear_threshold = 1e-6;
     /// Gauss-Newton steps at most for the betas of each N (OpenCV runs 5 always; we stop earlier
-    /// when a step no longer changes the betas and keep the best iterate).
+    /// when a step no longer changes the betas or lowers the residual by less than 1e-9 of it, and
+    /// keep the best iterate).
     int gauss_newton_iterations = 10;
     /// Mean reprojection error (pixels) above which the pose is refused (pnp_failure::poor_fit).
     /// Off by default. Correspondences that only fit a mirrored object (e.g. every point behind the
