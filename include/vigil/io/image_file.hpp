@@ -13,6 +13,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -295,16 +296,131 @@ image<Pixel> to_image(const decoded_pixels& px) {
             std::memcpy(static_cast<void*>(row), src, width * sizeof(Pixel));
         } else if constexpr (std::is_same_v<Pixel, rgb8>) {  // grey to RGB: replicated, as stb converts
             for (std::size_t x = 0; x < width; ++x) row[x] = rgb8{src[x], src[x], src[x]};
-        } else if (px.channels == 3) {  // RGB to grey with stb's weights (stbi__compute_y)
-            for (std::size_t x = 0; x < width; ++x) {
-                const unsigned char* p = src + 3 * x;
-                row[x] = static_cast<gray8>((p[0] * 77 + p[1] * 150 + p[2] * 29) >> 8);
-            }
-        } else {
+        } else {  // decode_gray_pixels converts colour itself; nothing else reaches here
             fail("decode_image: cannot convert " + std::to_string(px.channels) + " channels to " + std::to_string(want));
         }
     }
     return img;
+}
+
+// cv::imread(IMREAD_GRAYSCALE) of a colour file (OpenCV 4.6) does not call cvtColor: each codec
+// converts in its own way, and these are the ways, reproduced value for value.
+
+/// PPM and BMP: imgcodecs' icvCvt_BGR2Gray_8u_C3C1R (utils.cpp), 14-bit weights rounded:
+/// (4899 R + 9617 G + 1868 B + 2^13) >> 14. NOT cvtColor's (9798 R + 19235 G + 3735 B + 2^14) >> 15
+/// (vigil::to_gray), which differs from it by one grey level on about half the pixels.
+inline constexpr int imgcodecs_gray_shift = 14;
+inline constexpr int imgcodecs_gray_r = 4899, imgcodecs_gray_g = 9617, imgcodecs_gray_b = 1868;
+constexpr unsigned char imgcodecs_gray(unsigned r, unsigned g, unsigned b) noexcept {
+    return static_cast<unsigned char>((r * imgcodecs_gray_r + g * imgcodecs_gray_g + b * imgcodecs_gray_b +
+                                       (1u << (imgcodecs_gray_shift - 1))) >> imgcodecs_gray_shift);
+}
+
+/// PNG: OpenCV asks libpng for png_set_rgb_to_gray(png, 1, 0.299, 0.587); libpng 1.6 (pngrtran.c)
+/// turns the weights into 15-bit ones without rounding, 29900 * 32768 / 100000 = 9797 and
+/// 58700 * 32768 / 100000 = 19234, blue the rest, 3737; pixels with R = G = B stay as they are.
+/// Without gamma information (no gAMA or sRGB chunk, or a gamma within 5 % of 1) the sum is
+/// truncated: (9797 R + 19234 G + 3737 B) >> 15; 16-bit samples: rounded, (... + 2^14) >> 15 on
+/// the 16-bit values, then the high byte (png_set_strip_16). With a significant file gamma g
+/// libpng converts in linear light through its 8-bit tables: grey = from_1[(9797 to_1[R] +
+/// 19234 to_1[G] + 3737 to_1[B] + 2^14) >> 15], to_1[v] = round(255 (v/255)^(1/g)),
+/// from_1[v] = round(255 (v/255)^g), the exponents in libpng's 1e-5 fixed point.
+inline constexpr unsigned libpng_gray_r = 9797, libpng_gray_g = 19234, libpng_gray_b = 32768 - 9797 - 19234;
+
+/// What decides the grey of a PNG: colour or not, 16-bit samples, and the file gamma (libpng's
+/// fixed point, 100000 = 1; 0 when there is none: no gAMA chunk, an out-of-range one, or sRGB's 45455).
+struct png_gray_info {
+    bool colour = false;
+    bool sixteen_bit = false;
+    long gamma = 0;
+};
+inline png_gray_info png_gray_conversion(std::span<const unsigned char> b) {
+    png_gray_info info;
+    if (b.size() < 33 || std::memcmp(b.data(), "\x89PNG\r\n\x1A\n", 8) != 0 || std::memcmp(b.data() + 12, "IHDR", 4) != 0)
+        return info;
+    info.sixteen_bit = b[24] == 16;
+    info.colour = (b[25] & 2) != 0;  // colour types 2 (RGB), 3 (palette), 6 (RGBA)
+    bool srgb = false;
+    for (std::size_t p = 8; b.size() - p >= 12;) {  // the chunks before the image data (checked_png walked them)
+        const unsigned char* chunk = b.data() + p;
+        const std::size_t length = std::size_t(chunk[0]) << 24 | std::size_t(chunk[1]) << 16 | std::size_t(chunk[2]) << 8 | chunk[3];
+        if (std::memcmp(chunk + 4, "IDAT", 4) == 0 || b.size() - p - 12 < length) break;
+        if (std::memcmp(chunk + 4, "sRGB", 4) == 0 && length == 1) srgb = true;
+        if (std::memcmp(chunk + 4, "gAMA", 4) == 0 && length == 4 && info.gamma == 0) {
+            const long g = long(chunk[8]) << 24 | long(chunk[9]) << 16 | long(chunk[10]) << 8 | long(chunk[11]);
+            if (g >= 16 && g <= 625000000) info.gamma = g;  // libpng ignores others (png_colorspace_check_gamma)
+        }
+        p += 12 + length;
+    }
+    if (srgb) info.gamma = 45455;  // PNG_GAMMA_sRGB_INVERSE: an sRGB chunk sets the gamma
+    return info;
+}
+
+/// libpng's png_reciprocal and png_gamma_significant (1e-5 fixed point).
+inline long libpng_reciprocal(long a) { return static_cast<long>(std::floor(1e10 / static_cast<double>(a) + .5)); }
+constexpr bool libpng_gamma_significant(long g) noexcept { return g < 95000 || g > 105000; }
+/// libpng's png_build_8bit_table: round(255 (v/255)^(gamma 1e-5)), 0 and 255 kept.
+inline void libpng_gamma_table(unsigned char (&table)[256], long gamma) {
+    for (int v = 0; v < 256; ++v)
+        table[v] = !libpng_gamma_significant(gamma) || v == 0 || v == 255
+                       ? static_cast<unsigned char>(v)
+                       : static_cast<unsigned char>(std::floor(255 * std::pow(v / 255., static_cast<double>(gamma) * .00001) + .5));
+}
+
+/// Decodes to 8-bit grey as cv::imread(IMREAD_GRAYSCALE) converts colour: libpng's weights for
+/// PNG, imgcodecs' for PPM and BMP, the decoder's own luma (stb's Y) for JPEG, grey files as
+/// they are.
+inline result<decoded_pixels> decode_gray_pixels(std::span<const unsigned char> bytes, const std::string& name,
+                                                 long long max_pixels) {
+    const bool pnm = bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '6');
+    const bool bmp = bytes.size() >= 2 && bytes[0] == 'B' && bytes[1] == 'M';
+    const png_gray_info png = pnm || bmp ? png_gray_info{} : png_gray_conversion(bytes);
+    if (!pnm && !bmp && !png.colour) return decode(bytes, 1, name, max_pixels);  // grey PNG, JPEG (Y)
+    decoded_pixels out;
+    if (png.colour && png.sixteen_bit && !libpng_gamma_significant(png.gamma ? png.gamma : 100000)) {
+        // 16-bit colour without gamma: libpng converts the 16-bit samples, then keeps the high byte.
+        auto px = decode(bytes, 3, name, max_pixels);  // validates the file and the size
+        if (!px) return px.error();
+        const auto checked = checked_png(bytes, name);  // the bytes stb read (empty IDATs left out)
+        const std::span<const unsigned char> b = checked && !checked->empty() ? std::span<const unsigned char>(*checked) : bytes;
+        int w = 0, h = 0, c = 0;
+        const std::unique_ptr<stbi_us, void (*)(void*)> wide(
+            stbi_load_16_from_memory(b.data(), static_cast<int>(b.size()), &w, &h, &c, 3), stbi_image_free);
+        if (!wide || w != px->width || h != px->height) return error("decode_image: " + name + " is not a decodable PNG");
+        for (std::size_t i = 0, n = std::size_t(w) * std::size_t(h); i < n; ++i) {
+            const unsigned r = wide.get()[3 * i], g = wide.get()[3 * i + 1], bl = wide.get()[3 * i + 2];
+            const unsigned grey = r == g && r == bl ? r : (libpng_gray_r * r + libpng_gray_g * g + libpng_gray_b * bl + 16384) >> 15;
+            px->data.get()[i] = static_cast<unsigned char>(grey >> 8);
+        }
+        px->channels = 1;
+        return px;
+    }
+    auto px = decode(bytes, 3, name, max_pixels);
+    if (!px) return px.error();
+    if (px->channels == 1) return px;  // a P5
+    unsigned char* p = px->data.get();
+    const std::size_t n = std::size_t(px->width) * std::size_t(px->height);
+    if (!png.colour) {  // PPM, BMP
+        for (std::size_t i = 0; i < n; ++i) p[i] = imgcodecs_gray(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    } else if (!libpng_gamma_significant(png.gamma ? png.gamma : 100000)) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const unsigned r = p[3 * i], g = p[3 * i + 1], b = p[3 * i + 2];
+            p[i] = r == g && r == b ? static_cast<unsigned char>(r)
+                                    : static_cast<unsigned char>((libpng_gray_r * r + libpng_gray_g * g + libpng_gray_b * b) >> 15);
+        }
+    } else {  // png_build_gamma_table: to_1 with 1 / file gamma, from_1 with 1 / screen gamma = file gamma
+        unsigned char to_1[256], from_1[256];
+        const long screen = libpng_reciprocal(png.gamma);
+        libpng_gamma_table(to_1, libpng_reciprocal(png.gamma));
+        libpng_gamma_table(from_1, libpng_reciprocal(screen));
+        for (std::size_t i = 0; i < n; ++i) {
+            const unsigned r = p[3 * i], g = p[3 * i + 1], b = p[3 * i + 2];
+            p[i] = r == g && r == b ? static_cast<unsigned char>(r)
+                                    : from_1[(libpng_gray_r * to_1[r] + libpng_gray_g * to_1[g] + libpng_gray_b * to_1[b] + 16384) >> 15];
+        }
+    }
+    px->channels = 1;
+    return px;
 }
 
 }  // namespace detail
@@ -325,11 +441,11 @@ image<Pixel> to_image(const decoded_pixels& px) {
     return try_decode_rgb(bytes, name, max_pixels).value();
 }
 
-/// Decodes an encoded image held in memory to 8-bit grey, with stb's grey weights for colour
-/// images (see read_gray). Errors and `max_pixels` as try_decode_rgb.
+/// Decodes an encoded image held in memory to 8-bit grey, colour converted as
+/// cv::imread(IMREAD_GRAYSCALE) converts it (see read_gray). Errors and `max_pixels` as try_decode_rgb.
 [[nodiscard]] inline result<image<gray8>> try_decode_gray(std::span<const unsigned char> bytes, const std::string& name = "buffer",
                                                           long long max_pixels = image_file_max_pixels) {
-    auto px = detail::decode(bytes, 1, name, max_pixels);
+    auto px = detail::decode_gray_pixels(bytes, name, max_pixels);
     if (!px) return px.error();
     return detail::to_image<gray8>(*px);
 }
@@ -351,9 +467,18 @@ image<Pixel> to_image(const decoded_pixels& px) {
 /// try_read_rgb's image; fails with its error.
 [[nodiscard]] inline image<rgb8> read_rgb(const std::filesystem::path& path) { return try_read_rgb(path).value(); }
 
-/// Reads an image file as 8-bit grey with stb's own conversion for colour files,
-/// (77 R + 150 G + 29 B) >> 8 — NOT OpenCV's: for cv::imread(IMREAD_GRAYSCALE)-compatible grey, read
-/// RGB and convert with vigil::to_gray (vigil/core/color.hpp). Errors as try_read_rgb.
+/// Reads an image file as 8-bit grey, colour files converted as cv::imread(path, IMREAD_GRAYSCALE)
+/// of OpenCV 4.6 converts them, which is NOT cv::cvtColor(RGB2GRAY) (vigil::to_gray):
+/// - PNG (libpng's conversion, see detail::libpng_gray_r): (9797 R + 19234 G + 3737 B) >> 15, or in
+///   linear light when the file has a gAMA or sRGB chunk; identical to cv::imread, except a PNG
+///   whose iCCP profile libpng recognises as sRGB (it then converts in linear light; vigil does not
+///   check ICC profiles) and 16-bit colour PNGs with a gamma;
+/// - PPM and BMP: (4899 R + 9617 G + 1868 B + 2^13) >> 14, identical;
+/// - JPEG: the decoder's luma channel Y, as libjpeg gives it (JCS_GRAYSCALE); stb's IDCT differs
+///   from libjpeg-turbo's by one grey level on a fraction of the pixels (docs/core-color.md);
+/// - grey files: their pixels.
+/// For cvtColor's grey of a file, read_rgb and convert with vigil::to_gray (vigil/core/color.hpp).
+/// Errors as try_read_rgb.
 [[nodiscard]] inline result<image<gray8>> try_read_gray(const std::filesystem::path& path) {
     auto bytes = detail::read_image_bytes(path, "read_gray");
     if (!bytes) return bytes.error();
