@@ -8,7 +8,7 @@ target_link_libraries(vigil_catch_main PUBLIC Catch2::Catch2 vigil_program)
 # OpenCV bridge is tested where OpenCV is found): its *.cpp files form one test
 # program vigil_test_<layer>. New test files are picked up without editing this file.
 file(GLOB VIGIL_TEST_LAYERS LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
-set(VIGIL_NOT_LAYERS static header consumer support compile_fail fuzz noexcept)
+set(VIGIL_NOT_LAYERS static header consumer support compile_fail fuzz noexcept alloc)
 foreach(layer IN LISTS VIGIL_TEST_LAYERS)
   if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${layer}" OR layer IN_LIST VIGIL_NOT_LAYERS)
     continue()
@@ -22,6 +22,17 @@ foreach(layer IN LISTS VIGIL_TEST_LAYERS)
   target_include_directories(vigil_test_${layer} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/support")
   add_test(NAME ${layer} COMMAND vigil_test_${layer})
   set_tests_properties(${layer} PROPERTIES TIMEOUT 1800)
+endforeach()
+
+# tests/alloc: allocation counts, one program per file (each replaces the global operator new to
+# count, which must not leak into the other tests): tests/alloc/<name>.cpp is
+# vigil_test_alloc_<name>, CTest alloc_<name>. A new file is picked up without editing this one.
+file(GLOB VIGIL_ALLOC_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/alloc/*.cpp")
+foreach(source IN LISTS VIGIL_ALLOC_TESTS)
+  get_filename_component(name "${source}" NAME_WE)
+  add_executable(vigil_test_alloc_${name} "${source}")
+  target_link_libraries(vigil_test_alloc_${name} PRIVATE vigil_catch_main vigil_program)
+  add_test(NAME alloc_${name} COMMAND vigil_test_alloc_${name})
 endforeach()
 
 # tests/static: files of static_assert only. Building them is the test.

@@ -177,6 +177,34 @@ struct orientation_vote {
     return v;
 }
 
+namespace detail {
+/// One pixel's orientation vote: magnitude * (1 - alpha) into bin[0], magnitude * alpha into bin[1].
+struct hog_gradient_vote {  // 12 bytes: a 64x128 window's table stays below malloc's mmap threshold
+    float vote[2];
+    std::uint8_t bin[2];
+};
+}  // namespace detail
+
+/// The scratch memory of hog::compute: the window's gradient votes and three rows. A per-frame
+/// loop that keeps one (per thread) allocates nothing after its first call of a window size
+/// ("No allocation per frame", DESIGN.md); the descriptors do not depend on what it held before.
+/// Not shared between threads computing at the same time.
+class hog_workspace {
+public:
+    hog_workspace() = default;
+    /// Bytes reserved, for tests and budgets.
+    [[nodiscard]] std::size_t capacity_bytes() const noexcept {
+        return votes_.capacity() * sizeof(detail::hog_gradient_vote) + xmap_.capacity() * sizeof(int) +
+               (dxs_.capacity() + dys_.capacity()) * sizeof(float);
+    }
+
+private:
+    friend class hog;
+    std::vector<detail::hog_gradient_vote> votes_;
+    std::vector<int> xmap_;
+    std::vector<float> dxs_, dys_;
+};
+
 /// A HOG descriptor computer: a value holding validated parameters and per-pixel voting tables.
 /// compute() is const and thread-safe.
 ///
@@ -249,15 +277,17 @@ public:
 
     /// The descriptor of the window whose top-left corner is `origin` in `image`. Gradients at the
     /// window's edge use the image's pixels beyond it; at the image's edge they mirror
-    /// (reflect-101), as cv::HOGDescriptor::compute does with zero padding.
+    /// (reflect-101), as cv::HOGDescriptor::compute does with zero padding. `workspace` holds the
+    /// scratch memory (reused: no allocation once it has served a window of this size).
     /// Throws vigil::error when the window is not inside the image or `out` has the wrong size.
-    void compute(image_view<const gray8> image, point<int> origin, std::span<float> out) const {
+    void compute(image_view<const gray8> image, point<int> origin, std::span<float> out, hog_workspace& workspace) const {
         require_inside(rect<int>{origin.x, origin.y, p_.window.width, p_.window.height}, image.bounds(), "hog::compute");
         if (image.width() < 2 || image.height() < 2) fail("hog::compute: image smaller than 2x2");
         if (out.size() != descriptor_size())
             fail("hog::compute: output has " + std::to_string(out.size()) + " values, the descriptor has " +
                  std::to_string(descriptor_size()));
-        const std::vector<gradient_votes> grad = gradients(image, origin);
+        gradients(image, origin, workspace);
+        const detail::hog_gradient_vote* grad = workspace.votes_.data();
         const extent<int> nb = p_.blocks();
         const std::size_t bs = p_.block_size();
         const int w = p_.window.width;
@@ -266,7 +296,7 @@ public:
                 float* hist = out.data() + static_cast<std::size_t>(bx * nb.height + by) * bs;
                 std::fill(hist, hist + bs, 0.f);
                 const int x0 = bx * p_.block_stride.width, y0 = by * p_.block_stride.height;
-                const gradient_votes* base = grad.data() + static_cast<std::ptrdiff_t>(y0) * w + x0;
+                const detail::hog_gradient_vote* base = grad + static_cast<std::ptrdiff_t>(y0) * w + x0;
                 // Pixels grouped by the number of cells they vote into (1, 2 or 4), so the inner
                 // loops have fixed trip counts.
                 accumulate<1>(hist, base, groups_[0]);
@@ -275,12 +305,21 @@ public:
                 normalise(hist, bs);
             }
     }
+    /// The same with a workspace of its own (allocated for this call).
+    void compute(image_view<const gray8> image, point<int> origin, std::span<float> out) const {
+        hog_workspace workspace;
+        compute(image, origin, out, workspace);
+    }
+    /// The descriptor of a view of exactly the window size, into `out` (resized to
+    /// descriptor_size(): once it has that size, no allocation), scratch memory in `workspace`.
+    void compute(image_view<const gray8> window, std::vector<float>& out, hog_workspace& workspace) const {
+        require_window_size(window);
+        out.resize(descriptor_size());
+        compute(window, point<int>{0, 0}, out, workspace);
+    }
     /// The descriptor of a view of exactly the window size.
     [[nodiscard]] std::vector<float> compute(image_view<const gray8> window) const {
-        if (window.width() != p_.window.width || window.height() != p_.window.height)
-            fail("hog::compute: view " + std::to_string(window.width()) + "x" + std::to_string(window.height()) +
-                 " differs from the window " + std::to_string(p_.window.width) + "x" +
-                 std::to_string(p_.window.height) + " (resize it first)");
+        require_window_size(window);
         std::vector<float> out(descriptor_size());
         compute(window, point<int>{0, 0}, out);
         return out;
@@ -293,15 +332,17 @@ private:
         float weight[4]{};
         std::ptrdiff_t pixel = 0;  // i * window width + j for block pixel (j, i)
     };
-    struct gradient_votes {  // 12 bytes: a 64x128 window's table stays below malloc's mmap threshold
-        float vote[2];          // magnitude * (1 - alpha), magnitude * alpha
-        std::uint8_t bin[2];
-    };
+    void require_window_size(image_view<const gray8> window) const {
+        if (window.width() != p_.window.width || window.height() != p_.window.height)
+            fail("hog::compute: view " + std::to_string(window.width()) + "x" + std::to_string(window.height()) +
+                 " differs from the window " + std::to_string(p_.window.width) + "x" +
+                 std::to_string(p_.window.height) + " (resize it first)");
+    }
 
     template <int count>
-    static void accumulate(float* hist, const gradient_votes* base, const std::vector<pixel_votes>& group) noexcept {
+    static void accumulate(float* hist, const detail::hog_gradient_vote* base, const std::vector<pixel_votes>& group) noexcept {
         for (const pixel_votes& v : group) {
-            const gradient_votes& g = base[v.pixel];
+            const detail::hog_gradient_vote& g = base[v.pixel];
             for (int c = 0; c < count; ++c) {
                 float* h = hist + v.offset[c];
                 h[g.bin[0]] += g.vote[0] * v.weight[c];
@@ -310,21 +351,27 @@ private:
         }
     }
 
-    std::vector<gradient_votes> gradients(image_view<const gray8> image, point<int> origin) const {
+    /// The window's votes into workspace.votes_ (Eq. 4.10-4.12), row by row.
+    void gradients(image_view<const gray8> image, point<int> origin, hog_workspace& workspace) const {
         const int w = p_.window.width, h = p_.window.height;
-        std::vector<gradient_votes> g(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+        std::vector<detail::hog_gradient_vote>& g = workspace.votes_;
+        g.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));  // every entry written below
         float lut[256];
         for (int v = 0; v < 256; ++v) lut[v] = p_.gamma_sqrt ? std::sqrt(static_cast<float>(v)) : static_cast<float>(v);
         const int bins = p_.bins;
         const double range = p_.signed_gradient ? 2 * std::numbers::pi : std::numbers::pi;
         const float angle_scale = static_cast<float>(bins / range);
         constexpr float degrees_to_radians = static_cast<float>(std::numbers::pi / 180.0);
-        std::vector<int> xmap(static_cast<std::size_t>(w) + 2);  // column of x - 1 .. x + w
+        std::vector<int>& xmap = workspace.xmap_;  // column of x - 1 .. x + w
+        xmap.resize(static_cast<std::size_t>(w) + 2);
         for (int x = -1; x <= w; ++x)
             xmap[static_cast<std::size_t>(x + 1)] = detail::hog_reflect101(origin.x + x, image.width());
-        std::vector<float> dxs(static_cast<std::size_t>(w)), dys(static_cast<std::size_t>(w));
+        std::vector<float>& dxs = workspace.dxs_;
+        std::vector<float>& dys = workspace.dys_;
+        dxs.resize(static_cast<std::size_t>(w));
+        dys.resize(static_cast<std::size_t>(w));
         // The vote of one pixel from its bin position `pos` (bin centre at integer + 0.5) and magnitude.
-        auto store = [&](gradient_votes& o, float pos, int bin, float mag) {
+        auto store = [&](detail::hog_gradient_vote& o, float pos, int bin, float mag) {
             const float alpha = pos - static_cast<float>(bin);
             // pos is in [-0.5, 2 bins): fold without a division (unsigned gradients fold 180-360).
             if (bin < 0) bin += bins;
@@ -345,7 +392,7 @@ private:
                 dxs[ux] = lut[row[xmap[ux + 2]]] - lut[row[xmap[ux]]];
                 dys[ux] = lut[down[origin.x + x]] - lut[up[origin.x + x]];
             }
-            gradient_votes* out = g.data() + static_cast<std::ptrdiff_t>(y) * w;
+            detail::hog_gradient_vote* out = g.data() + static_cast<std::ptrdiff_t>(y) * w;
             int x = 0;
 #if defined(__SSE2__)
             if (p_.angle == hog_angle::opencv_fast) {
@@ -401,7 +448,6 @@ private:
                 store(out[x], pos, static_cast<int>(std::floor(pos)), mag);
             }
         }
-        return g;
     }
 
     void normalise(float* hist, std::size_t n) const {
