@@ -5,16 +5,32 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <iostream>
 #include <new>
 #include <random>
 #include <vector>
 #include <vigil/core/image.hpp>
 #include <vigil/learn/hog.hpp>
 
+// Under AddressSanitizer the sanitizer's allocator owns operator new (replacing it mixes the two
+// allocators: alloc-dealloc-mismatch at exit), so there the counts are not taken; the descriptors
+// are still compared.
+#if defined(__SANITIZE_ADDRESS__)
+#define VIGIL_COUNT_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define VIGIL_COUNT_ALLOCATIONS 0
+#endif
+#endif
+#ifndef VIGIL_COUNT_ALLOCATIONS
+#define VIGIL_COUNT_ALLOCATIONS 1
+#endif
+
 namespace {
 std::atomic<long> allocations{0};
 }  // namespace
 
+#if VIGIL_COUNT_ALLOCATIONS
 void* operator new(std::size_t n) {
     ++allocations;
     if (void* p = std::malloc(n ? n : 1)) return p;
@@ -25,10 +41,12 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 using namespace vigil;
 
 TEST_CASE("hog_workspace: no allocation after the first call, descriptors equal the plain call's") {
+    if (!VIGIL_COUNT_ALLOCATIONS) std::cout << "SKIPPED: allocation counts under AddressSanitizer (descriptors still compared)\n";
     image<gray8> frame(320, 240);
     std::mt19937 rng(12);
     for (int y = 0; y < frame.height(); ++y)
@@ -41,7 +59,7 @@ TEST_CASE("hog_workspace: no allocation after the first call, descriptors equal 
         const auto window = [&](int x, int y) { return sub(frame.cview(), rect<int>{x, y, p.window.width, p.window.height}); };
         const long fresh = allocations.load();
         h.compute(window(0, 0), out, workspace);  // the first call sizes the workspace and `out`
-        CHECK(allocations.load() - fresh >= 5);   // out, the votes, three rows: the counter counts
+        CHECK((!VIGIL_COUNT_ALLOCATIONS || allocations.load() - fresh >= 5));   // out, the votes, three rows: the counter counts
         h.compute(frame.cview(), point<int>{8, 8}, inside, workspace);
         for (int k = 1; k < 6; ++k) {
             const int x = 16 * k, y = 8 * k;

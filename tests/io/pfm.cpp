@@ -133,7 +133,8 @@ TEST_CASE("pfm: try_parse_pfm and try_read_pfm return what parse_pfm and read_pf
     };
     for (const auto& [text, expected] : bad) {
         INFO(text);
-        vigil_test::same_failure(try_parse_pfm(text, "disp.pfm"), [&] { return parse_pfm(text, "disp.pfm"); }, expected);
+        // clang 14 cannot capture a structured binding: by name
+        vigil_test::same_failure(try_parse_pfm(text, "disp.pfm"), [&input = text] { return parse_pfm(input, "disp.pfm"); }, expected);
     }
     vigil_test::same_failure(try_read_pfm("/nonexistent/file.pfm"), [] { return read_pfm("/nonexistent/file.pfm"); },
                              "read_pfm: cannot open '/nonexistent/file.pfm': no such file");

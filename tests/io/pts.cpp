@@ -51,7 +51,8 @@ TEST_CASE("pts: try_parse_pts and try_read_pts return what parse_pts and read_pt
     };
     for (const auto& [text, expected] : bad) {
         INFO(text);
-        vigil_test::same_failure(try_parse_pts(text), [&] { return parse_pts(text); }, expected);
+        // clang 14 cannot capture a structured binding: by name
+        vigil_test::same_failure(try_parse_pts(text), [&input = text] { return parse_pts(input); }, expected);
     }
     vigil_test::same_failure(try_read_pts("/nonexistent.pts"), [] { return read_pts("/nonexistent.pts"); },
                              "read_pts: cannot open '/nonexistent.pts'");
