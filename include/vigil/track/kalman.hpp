@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <utility>
 #include <cstddef>
 
@@ -20,6 +21,16 @@
 #define VIGIL_KALMAN_UNROLL _Pragma("GCC unroll 16")
 #else
 #define VIGIL_KALMAN_UNROLL
+#endif
+
+// VIGIL_KALMAN_VECTOR: 1 when the double-precision run-time path below is compiled in: GCC's
+// vector extensions (g++, clang++) on a target whose doubles live in 2-wide vector registers that
+// an empty asm can name (x86-64's SSE2, AArch64's NEON): no run-time dispatch, the baseline
+// instruction set only. Elsewhere, and in constant evaluation, the scalar code does everything.
+#if !defined(VIGIL_NO_SIMD) && (defined(__GNUC__) || defined(__clang__)) && (defined(__SSE2_MATH__) || defined(__aarch64__))
+#define VIGIL_KALMAN_VECTOR 1
+#else
+#define VIGIL_KALMAN_VECTOR 0
 #endif
 
 namespace vigil::inline VIGIL_ABI {
@@ -126,6 +137,55 @@ constexpr fixed_matrix<T, N, N> symmetric_product(const fixed_matrix<T, N, K>& x
     return m;
 }
 
+#if VIGIL_KALMAN_VECTOR
+namespace kalman_simd {
+
+/// Two doubles in one SSE2 / NEON register.
+typedef double v2 __attribute__((vector_size(16)));
+
+/// `v` unchanged but opaque to the optimiser (core/detail/simd.hpp's `unfused` for a v2): a sum
+/// consuming it is never contracted with its product into an FMA, whatever -ffp-contract and
+/// -march say, so the values are those of the scalar code.
+[[gnu::always_inline]] inline v2 unfused(v2 v) noexcept {
+#if defined(__SSE2_MATH__)
+    asm("" : "+x"(v));
+#else
+    asm("" : "+w"(v));
+#endif
+    return v;
+}
+[[gnu::always_inline]] inline double unfused(double v) noexcept {
+#if defined(__SSE2_MATH__)
+    asm("" : "+x"(v));
+#else
+    asm("" : "+w"(v));
+#endif
+    return v;
+}
+[[gnu::always_inline]] inline v2 splat(double v) noexcept { return v2{v, v}; }
+
+/// A matrix of R rows of N doubles, each row padded with zeros to W = ceil(N / 2) vectors.
+template <std::size_t R, std::size_t N>
+struct rows {
+    static constexpr std::size_t W = (N + 1) / 2;
+    v2 v[R][W];
+    [[gnu::always_inline]] double& at(std::size_t r, std::size_t c) noexcept { return v[r][c / 2][c % 2]; }
+};
+
+/// `m`'s rows, padded.
+template <std::size_t R, std::size_t N>
+[[gnu::always_inline]] inline void load(rows<R, N>& out, const fixed_matrix<double, R, N>& m) noexcept {
+    VIGIL_KALMAN_UNROLL
+    for (std::size_t r = 0; r < R; ++r) {
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t w = 0; w < N / 2; ++w) out.v[r][w] = v2{m(r, 2 * w), m(r, 2 * w + 1)};
+        if constexpr (N % 2) out.v[r][N / 2] = v2{m(r, N - 1), 0.0};
+    }
+}
+
+}  // namespace kalman_simd
+#endif
+
 }  // namespace detail
 
 /// x_k = A x_{k-1} + B u_{k-1} + w (Eq. 4.81), z_k = H x_k + v (Eq. 4.82), w ~ N(0, Q), v ~ N(0, R)
@@ -190,6 +250,12 @@ private:
     /// The update; nullptr, or the message of the failure (the filter then unchanged).
     constexpr const char* update_or_failure(const measurement_vector& z) {
         if (!detail::all_finite(z)) return "kalman_filter::update: measurement is not finite";
+#if VIGIL_KALMAN_VECTOR
+        if constexpr (std::is_same_v<T, double>) {
+            if (!std::is_constant_evaluated())
+                if (update_selection(z)) return nullptr;
+        }
+#endif
         const measurement_matrix& h = measurement;
         const fixed_matrix<T, Measurement, State> hp = detail::sparse_product(h, covariance);  // H P
         const measurement_covariance s = detail::symmetric_product(hp, h, measurement_noise);  // H P H^T + R
@@ -266,6 +332,14 @@ private:
         return nullptr;
     }
     constexpr void propagate() {  // x = A x, P = A P A^T + Q
+#if VIGIL_KALMAN_VECTOR
+        if constexpr (std::is_same_v<T, double>) {
+            if (!std::is_constant_evaluated()) {
+                propagate_vector();
+                return;
+            }
+        }
+#endif
         // B = A P and A x in one pass over A's non-zeros, then P = B A^T + Q (upper triangle)
         const state_matrix& a = transition;
         state_matrix b{};
@@ -283,6 +357,197 @@ private:
         state = x;
         covariance = detail::symmetric_product(b, a, process_noise);
     }
+
+#if VIGIL_KALMAN_VECTOR
+    // The run-time double path: the same products as the scalar code, on rows of 2-wide vectors
+    // (P's rows padded to an even length), every product kept unfused.
+
+    /// propagate() on vectors: B = A P row by row over A's non-zeros, then M = A B^T (also row by
+    /// row, over B^T's rows), whose lower triangle M(j, i) = sum_k A(j, k) B(i, k), i <= j, is the
+    /// scalar code's upper triangle of B A^T, summed in the same order: the same values.
+    void propagate_vector() noexcept {
+        using namespace detail::kalman_simd;
+        constexpr std::size_t W = rows<State, State>::W;
+        const state_matrix& a = transition;
+        rows<State, State> p, b{}, bt, m{};
+        load(p, covariance);
+        state_vector x{};
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t r = 0; r < State; ++r)
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t k = 0; k < State; ++k) {
+                const T v = a(r, k);
+                if (v == T{}) continue;
+                x[r] += unfused(v * state[k]);
+                const v2 vv = splat(v);
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t w = 0; w < W; ++w) b.v[r][w] += unfused(vv * p.v[k][w]);
+            }
+        state = x;
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t c = 0; c < State; ++c)
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t w = 0; w < W; ++w) bt.v[c][w] = v2{b.v[2 * w][c / 2][c % 2], 2 * w + 1 < State ? b.v[2 * w + 1][c / 2][c % 2] : 0.0};
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t r = 0; r < State; ++r)
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t k = 0; k < State; ++k) {
+                const T v = a(r, k);
+                if (v == T{}) continue;
+                const v2 vv = splat(v);
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t w = 0; w < W; ++w) m.v[r][w] += unfused(vv * bt.v[k][w]);
+            }
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t j = 0; j < State; ++j)
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t i = 0; i <= j; ++i) covariance(i, j) = covariance(j, i) = m.at(j, i) + process_noise(i, j);
+    }
+
+    /// The measurement update when H is a selection (each row one 1, the rest 0: the face
+    /// tracker's, constant_velocity_tracker's): H P is rows of P, H P H^T entries of P, L P H^T
+    /// columns of L P, all copied, not multiplied (the scalar code's products with 1 and 0 give the
+    /// same values). S = H P H^T + R is factored as L D L^T (S is symmetric; positive definite for
+    /// a positive definite R) and K^T = S^-1 H P solved by substitution, with three divisions. False,
+    /// with the filter untouched, when H is not a selection or a pivot of D is not clearly positive:
+    /// the scalar code then runs (and reports a singular S).
+    bool update_selection(const measurement_vector& z) noexcept {
+        using namespace detail::kalman_simd;
+        constexpr std::size_t W = rows<State, State>::W;
+        const measurement_matrix& h = measurement;
+        std::size_t sel[Measurement];
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t m = 0; m < Measurement; ++m) {
+            std::size_t ones = 0, at = 0;
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t k = 0; k < State; ++k) {
+                const T v = h(m, k);
+                if (v == T{1}) {
+                    ++ones;
+                    at = k;
+                } else if (v != T{}) {
+                    return false;
+                }
+            }
+            if (ones != 1) return false;
+            sel[m] = at;
+        }
+        // S, upper triangle mirrored as the scalar code's
+        T s[Measurement][Measurement];
+        T scale{};
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t j = 0; j < Measurement; ++j)
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t i = 0; i <= j; ++i) {
+                s[i][j] = s[j][i] = covariance(sel[i], sel[j]) + measurement_noise(i, j);
+                scale = std::max(scale, std::abs(s[i][j]));
+            }
+        if (!(scale > T{} && scale < std::numeric_limits<T>::infinity())) return false;
+        // S = L D L^T; `inverse` holds 1 / D
+        T l[Measurement][Measurement]{}, d[Measurement], inverse[Measurement];
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t j = 0; j < Measurement; ++j) {
+            d[j] = s[j][j];
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t k = 0; k < j; ++k) d[j] -= unfused(l[j][k] * l[j][k] * d[k]);
+            if (!(d[j] > scale * std::numeric_limits<T>::epsilon() * T(16 * Measurement))) return false;
+            inverse[j] = T{1} / d[j];
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t i = j + 1; i < Measurement; ++i) {
+                T e = s[i][j];
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t k = 0; k < j; ++k) e -= unfused(l[i][k] * l[j][k] * d[k]);
+                l[i][j] = e * inverse[j];
+            }
+        }
+        rows<State, State> p;
+        load(p, covariance);
+        // K^T = L^-T D^-1 L^-1 (H P)
+        rows<Measurement, State> kt;
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t m = 0; m < Measurement; ++m) {
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t w = 0; w < W; ++w) kt.v[m][w] = p.v[sel[m]][w];
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t k = 0; k < m; ++k) {
+                const v2 f = splat(l[m][k]);
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t w = 0; w < W; ++w) kt.v[m][w] -= unfused(f * kt.v[k][w]);
+            }
+        }
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t n = 0; n < Measurement; ++n) {
+            const std::size_t m = Measurement - 1 - n;
+            const v2 f = splat(inverse[m]);
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t w = 0; w < W; ++w) kt.v[m][w] *= f;
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t k = m + 1; k < Measurement; ++k) {
+                const v2 g = splat(l[k][m]);
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t w = 0; w < W; ++w) kt.v[m][w] -= unfused(g * kt.v[k][w]);
+            }
+        }
+        // x+ = x- + K (z - H x-)
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t m = 0; m < Measurement; ++m) innovation_[m] = z[m] - state[sel[m]];
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i < State; ++i) {
+            T dx{};
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t m = 0; m < Measurement; ++m) dx += unfused(kt.at(m, i) * innovation_[m]);
+            state[i] += dx;
+        }
+        // the Joseph form as the scalar code associates it: L P = P - K (H P), then
+        // P+ = L P + (K R - L P H^T) K^T, upper triangle mirrored
+        rows<State, State> lp;
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i < State; ++i) {
+            v2 row[W]{};
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t m = 0; m < Measurement; ++m) {
+                const v2 f = splat(kt.at(m, i));
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t w = 0; w < W; ++w) row[w] += unfused(f * p.v[sel[m]][w]);
+            }
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t w = 0; w < W; ++w) lp.v[i][w] = p.v[i][w] - row[w];
+        }
+        rows<Measurement, State> correction{};
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t m = 0; m < Measurement; ++m) {
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t c = 0; c < Measurement; ++c) {
+                const T v = measurement_noise(c, m);
+                if (v == T{}) continue;
+                const v2 f = splat(v);
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t w = 0; w < W; ++w) correction.v[m][w] += unfused(kt.v[c][w] * f);
+            }
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t i = 0; i < State; ++i) correction.at(m, i) -= lp.at(i, sel[m]);
+        }
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i < State; ++i) {
+            v2 c[W]{};
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t m = 0; m < Measurement; ++m) {
+                const v2 f = splat(correction.at(m, i));
+                VIGIL_KALMAN_UNROLL
+                for (std::size_t w = i / 2; w < W; ++w) c[w] += unfused(f * kt.v[m][w]);
+            }
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t w = i / 2; w < W; ++w) c[w] += lp.v[i][w];
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t j = i; j < State; ++j) covariance(i, j) = covariance(j, i) = c[j / 2][j % 2];
+        }
+        VIGIL_KALMAN_UNROLL
+        for (std::size_t i = 0; i < State; ++i)
+            VIGIL_KALMAN_UNROLL
+            for (std::size_t m = 0; m < Measurement; ++m) gain_(i, m) = kt.at(m, i);
+        return true;
+    }
+#endif
 
     measurement_vector innovation_{};
     gain_matrix gain_{};
