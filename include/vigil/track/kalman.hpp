@@ -169,7 +169,7 @@ template <std::size_t R, std::size_t N>
 struct rows {
     static constexpr std::size_t W = (N + 1) / 2;
     v2 v[R][W];
-    [[gnu::always_inline]] double& at(std::size_t r, std::size_t c) noexcept { return v[r][c / 2][c % 2]; }
+    [[gnu::always_inline]] double at(std::size_t r, std::size_t c) const noexcept { return v[r][c / 2][c % 2]; }
 };
 
 /// `m`'s rows, padded.
@@ -525,7 +525,7 @@ private:
                 for (std::size_t w = 0; w < W; ++w) correction.v[m][w] += unfused(kt.v[c][w] * f);
             }
             VIGIL_KALMAN_UNROLL
-            for (std::size_t i = 0; i < State; ++i) correction.at(m, i) -= lp.at(i, sel[m]);
+            for (std::size_t i = 0; i < State; ++i) correction.v[m][i / 2][i % 2] -= lp.at(i, sel[m]);
         }
         VIGIL_KALMAN_UNROLL
         for (std::size_t i = 0; i < State; ++i) {
