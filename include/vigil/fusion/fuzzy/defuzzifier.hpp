@@ -67,15 +67,15 @@ constexpr std::string_view fll_name(defuzzifier_kind k) {
     return "?";
 }
 
-/// Defuzzifies the fuzzy set `mu` (any callable double -> double) over [minimum, maximum].
-/// Throws vigil::error for a resolution below 1 or a range that is not finite and increasing.
-template <class Membership>
-constexpr double defuzzify(const Membership& mu, double minimum, double maximum, defuzzifier d) {
+/// Defuzzifies a fuzzy set given by its samples: `left(i)` is its membership at
+/// x_i = minimum + (i + 0.5) dx and `right(r)` at maximum - (r + 0.5) dx (only the bisector walks
+/// in from the right; the two points are computed differently and may differ by rounding, so a
+/// set sampled in advance keeps both). fuzzylite's loops, in its order, with its expressions.
+/// Preconditions (defuzzify checks them): n >= 1, a finite range with minimum < maximum.
+template <class Left, class Right>
+constexpr double defuzzify_samples(const Left& left, const Right& right, double minimum, double maximum, defuzzifier d) {
     using namespace detail;
     constexpr double tol = comparison_tolerance;
-    if (d.resolution < 1) fail("fuzzy defuzzify: resolution must be at least 1");
-    if (!is_finite(minimum + maximum) || !(minimum < maximum))
-        fail("fuzzy defuzzify: expected a finite output range with minimum < maximum");
     const int n = d.resolution;
     const double dx = (maximum - minimum) / n;
     switch (d.kind) {
@@ -83,7 +83,7 @@ constexpr double defuzzify(const Membership& mu, double minimum, double maximum,
             double area = 0, centroid_sum = 0;
             for (int i = 0; i < n; ++i) {
                 const double x = minimum + (i + 0.5) * dx;
-                const double y = mu(x);
+                const double y = left(i);
                 centroid_sum += y * x;
                 area += y;
             }
@@ -91,17 +91,17 @@ constexpr double defuzzify(const Membership& mu, double minimum, double maximum,
             return centroid_sum / area;
         }
         case defuzzifier_kind::bisector: {
-            int counter = n, left = 0, right = 0;
+            int counter = n, l = 0, r = 0;
             double left_area = 0, right_area = 0, x_left = minimum, x_right = maximum;
             while (counter-- > 0) {
                 if (less_equal(left_area, right_area, tol)) {
-                    x_left = minimum + (left + 0.5) * dx;
-                    left_area += mu(x_left);
-                    ++left;
+                    x_left = minimum + (l + 0.5) * dx;
+                    left_area += left(l);
+                    ++l;
                 } else {
-                    x_right = maximum - (right + 0.5) * dx;
-                    right_area += mu(x_right);
-                    ++right;
+                    x_right = maximum - (r + 0.5) * dx;
+                    right_area += right(r);
+                    ++r;
                 }
             }
             if (left_area + right_area == 0) return nan;
@@ -111,7 +111,7 @@ constexpr double defuzzify(const Membership& mu, double minimum, double maximum,
             double ymax = -1.0, x_smallest = minimum;
             for (int i = 0; i < n; ++i) {
                 const double x = minimum + (i + 0.5) * dx;
-                const double y = mu(x);
+                const double y = left(i);
                 if (greater(y, ymax, tol)) {
                     x_smallest = x;
                     ymax = y;
@@ -123,7 +123,7 @@ constexpr double defuzzify(const Membership& mu, double minimum, double maximum,
             double ymax = -1.0, x_largest = maximum;
             for (int i = 0; i < n; ++i) {
                 const double x = minimum + (i + 0.5) * dx;
-                const double y = mu(x);
+                const double y = left(i);
                 if (greater_equal(y, ymax, tol)) {
                     ymax = y;
                     x_largest = x;
@@ -136,7 +136,7 @@ constexpr double defuzzify(const Membership& mu, double minimum, double maximum,
             bool same_plateau = false;
             for (int i = 0; i < n; ++i) {
                 const double x = minimum + (i + 0.5) * dx;
-                const double y = mu(x);
+                const double y = left(i);
                 if (greater(y, ymax, tol)) {
                     ymax = y;
                     x_smallest = x;
@@ -152,6 +152,19 @@ constexpr double defuzzify(const Membership& mu, double minimum, double maximum,
         }
     }
     return nan;
+}
+
+/// Defuzzifies the fuzzy set `mu` (any callable double -> double) over [minimum, maximum].
+/// Throws vigil::error for a resolution below 1 or a range that is not finite and increasing.
+template <class Membership>
+constexpr double defuzzify(const Membership& mu, double minimum, double maximum, defuzzifier d) {
+    using namespace detail;
+    if (d.resolution < 1) fail("fuzzy defuzzify: resolution must be at least 1");
+    if (!is_finite(minimum + maximum) || !(minimum < maximum))
+        fail("fuzzy defuzzify: expected a finite output range with minimum < maximum");
+    const double dx = (maximum - minimum) / d.resolution;
+    return defuzzify_samples([&](int i) { return mu(minimum + (i + 0.5) * dx); },
+                             [&](int r) { return mu(maximum - (r + 0.5) * dx); }, minimum, maximum, d);
 }
 
 }  // namespace vigil::inline VIGIL_ABI::fuzzy

@@ -174,14 +174,26 @@ private:
     }
 };
 
-/// A validated, immutable engine ready for fast repeated evaluation: rule programs flattened to
-/// membership indices, operators resolved per output. Build it once from an engine (e.g. from
-/// parse_fll); evaluate() is const and thread-safe with one workspace per thread.
+/// A validated engine ready for fast repeated evaluation: rule programs flattened to membership
+/// indices (a rule that is a chain of `and`s or of `or`s, the common form, to a list of indices),
+/// operators resolved per output, and every output term sampled once on its defuzzifier's grid.
+/// Build it once from an engine (e.g. from parse_fll); evaluate() is const and thread-safe with
+/// one workspace per thread. set_defuzzifier() changes an output's defuzzifier and resolution
+/// (and resamples its terms); it is not const: not concurrently with evaluations.
+///
+/// What bounds an evaluation (book Sect. 8.4-8.5): the defuzzifier's grid. Fuzzification is one
+/// membership evaluation per input term and firing a few min / max per rule, but the aggregated
+/// set is needed at every sample: with fuzzylite's centroid at resolution 100 over 5 output terms
+/// that is up to 500 membership evaluations. The engine evaluates them once, when it is built:
+/// a table holds mu_t(x_i) for each output term t and sample x_i, so that an evaluation takes, for
+/// each term that fired with degree d_t and each sample of its support, one load, one min and one
+/// max: y_i = max_t min(d_t, mu_t(x_i)) (Eq. 8.17 and Sect. 8.4.2), then fuzzylite's sums.
 class runtime_engine {
 public:
-    /// Scratch memory for evaluations without allocation; reuse one per thread.
+    /// Scratch memory for evaluations without allocation; reuse one per thread. The first
+    /// evaluation sizes it (make_workspace() sizes it at once); results never depend on its history.
     struct workspace {
-        std::vector<double> mu, stack;
+        std::vector<double> mu, stack, degrees, samples, values;
         std::vector<std::vector<detail::activation>> acts;
         std::vector<bool> fired;
     };
@@ -192,16 +204,62 @@ public:
         if (auto valid = spec.try_validate(); !valid) return valid.error();
         return runtime_engine(std::move(spec), validated{});
     }
+    /// try_make(spec) with every output's defuzzifier set to `d` (e.g. centroid(1000), bisector()):
+    /// the option to pick defuzzifier and resolution when building. A resolution below 1 is
+    /// returned as an error, as try_set_defuzzifier does.
+    static result<runtime_engine> try_make(engine spec, defuzzifier d) {
+        if (auto checked = check_resolution(d); !checked) return checked.error();
+        for (auto& o : spec.outputs) o.settings.defuzzification = d;
+        return try_make(std::move(spec));
+    }
     /// try_make(std::move(spec)).value(): fails (throws vigil::error) with the same message.
     explicit runtime_engine(engine spec) : runtime_engine(try_make(std::move(spec)).value()) {}
+    /// try_make(std::move(spec), d).value().
+    runtime_engine(engine spec, defuzzifier d) : runtime_engine(try_make(std::move(spec), d).value()) {}
 
     const engine& spec() const { return spec_; }
     std::size_t input_count() const { return spec_.inputs.size(); }
     std::size_t output_count() const { return spec_.outputs.size(); }
 
+    /// The defuzzifier (kind and resolution) of output `output` (a broken precondition when out of range: fail()).
+    defuzzifier defuzzification(std::size_t output) const {
+        check_output(output);
+        return spec_.outputs[output].settings.defuzzification;
+    }
+    /// Sets the defuzzifier and resolution of output `output` (Sect. 8.5: centroid, bisector,
+    /// smallest / largest / mean of maximum) and resamples its terms. A resolution below 1 is
+    /// returned as the error (it may come from a configuration file) and leaves the engine as it
+    /// was; an output index out of range is a broken precondition: fail().
+    result<void> try_set_defuzzifier(std::size_t output, defuzzifier d) {
+        check_output(output);
+        if (auto checked = check_resolution(d); !checked) return checked;
+        spec_.outputs[output].settings.defuzzification = d;
+        sample_output(output);
+        return {};
+    }
+    /// try_set_defuzzifier(output, d).value().
+    void set_defuzzifier(std::size_t output, defuzzifier d) { try_set_defuzzifier(output, d).value(); }
+    /// The same defuzzifier for every output.
+    result<void> try_set_defuzzifier(defuzzifier d) {
+        if (auto checked = check_resolution(d); !checked) return checked;
+        for (std::size_t o = 0; o < output_count(); ++o) (void)try_set_defuzzifier(o, d);
+        return {};
+    }
+    /// try_set_defuzzifier(d).value().
+    void set_defuzzifier(defuzzifier d) { try_set_defuzzifier(d).value(); }
+
+    /// A workspace already sized for this engine: evaluations with it allocate nothing.
+    workspace make_workspace() const {
+        workspace ws;
+        size(ws);
+        ws.values.assign(output_count(), detail::nan);
+        return ws;
+    }
+
     /// The outputs for `crisp` (one value per output), or the error of a rejected input (NaN, or
     /// outside the range under out_of_range::error: bad data). A wrong input count is a broken
-    /// precondition (the caller sizes `crisp` by input_count()) and fails.
+    /// precondition (the caller sizes `crisp` by input_count()) and fails. Allocates its workspace
+    /// and result: for one-off use; in a loop, evaluate(crisp, ws).
     result<std::vector<double>> try_evaluate(std::span<const double> crisp) const {
         workspace ws;
         std::vector<double> values(spec_.outputs.size(), detail::nan);
@@ -210,6 +268,20 @@ public:
     }
     /// try_evaluate(crisp).value().
     std::vector<double> evaluate(std::span<const double> crisp) const { return try_evaluate(crisp).value(); }
+
+    /// The same values as evaluate(crisp), written into the workspace and returned as a view of it
+    /// (valid until ws is used again): after the first call with `ws` (or none, with a workspace
+    /// from make_workspace()), an evaluation allocates nothing. No previous values: outputs with
+    /// lock_previous report their default when no rule fires (the three-argument form passes them).
+    result<std::span<const double>> try_evaluate(std::span<const double> crisp, workspace& ws) const {
+        ws.values.assign(output_count(), detail::nan);
+        if (auto done = try_evaluate(crisp, ws.values, ws); !done) return done.error();
+        return std::span<const double>(ws.values);
+    }
+    /// try_evaluate(crisp, ws).value().
+    std::span<const double> evaluate(std::span<const double> crisp, workspace& ws) const {
+        return try_evaluate(crisp, ws).value();
+    }
 
     /// Evaluates into `values` (one per output). On entry `values` holds the previous results,
     /// used by outputs with lock_previous when no rule fires (NaN: none); ws.fired tells which
@@ -228,37 +300,51 @@ public:
         for (std::size_t i = 0; i < in.size(); ++i)
             if (detail::rejected(crisp[i], in[i].minimum, in[i].maximum, in[i].range_policy))
                 return detail::input_error(in[i].name, crisp[i], in[i].minimum, in[i].maximum);
-        ws.mu.resize(input_functions_.size());
-        ws.stack.resize(depth_ + 1);
-        ws.acts.resize(out.size());
-        ws.fired.assign(out.size(), false);
-        // Fuzzification.
+        size(ws);
+        // Fuzzification; mu[T + t] = 1 - mu[t] for the negated propositions (fuzzylite's `not`).
+        const std::size_t terms = input_functions_.size();
+        double* mu = ws.mu.data();
         for (std::size_t i = 0; i < in.size(); ++i) {
             const auto& v = in[i];
             const double x = detail::fuzzified_at(crisp[i], v.minimum, v.maximum, v.range_policy);
             const std::size_t first = input_offsets_[i], last = first + v.terms.size();
-            for (std::size_t t = first; t < last; ++t) ws.mu[t] = input_functions_[t](x);
+            for (std::size_t t = first; t < last; ++t) mu[t] = input_functions_[t](x);
         }
-        // Firing (Eq. 8.17) in rule order, as fuzzylite's General activation.
+        if (negations_)
+            for (std::size_t t = 0; t < terms; ++t) mu[terms + t] = 1.0 - mu[t];
+        // Without NaN degrees (the usual case: NaN inputs are rejected), fuzzylite's NaN-aware
+        // min / max are the plain ones, single instructions.
+        bool any_nan = false;
+        for (std::size_t t = 0; t < terms; ++t) any_nan |= detail::is_nan(mu[t]);
+        // Firing (Eq. 8.17) in rule order, as fuzzylite's General activation: per output term the
+        // largest degree where the output aggregates by maximum (collapsible), else the list.
+        for (auto& d : ws.degrees) d = 0.0;
         for (auto& a : ws.acts) a.clear();
-        double* stack = ws.stack.data();
+        const std::size_t* chain = chain_.data();
         for (const auto& r : rules_) {
-            const double strength =
-                r.conjunction == t_norm::minimum && r.disjunction == s_norm::maximum  // the book's operators
-                    ? run_antecedent(r, ws.mu.data(), stack, [](double a, double b) { return detail::nan_min(a, b); },
-                                 [](double a, double b) { return detail::nan_max(a, b); })
-                    : run_antecedent(r, ws.mu.data(), stack, [&r](double a, double b) { return apply(r.conjunction, a, b); },
-                                 [&r](double a, double b) { return apply(r.disjunction, a, b); });
-            const double degree = r.weight * strength;
+            double antecedent;
+            if (r.shape == form::chain_and && r.book && !any_nan) {  // the common rule, inline: a min per `and`
+                const std::size_t* k = chain + r.begin;
+                const std::size_t* last = chain + r.end;
+                antecedent = mu[*k];
+                while (++k != last) antecedent = mu[*k] < antecedent ? mu[*k] : antecedent;
+            } else {
+                antecedent = strength(r, mu, ws.stack.data(), any_nan);
+            }
+            const double degree = r.weight * antecedent;
             if (!detail::fires(degree)) continue;
-            for (std::size_t c = r.consequents_begin; c < r.consequents_end; ++c)
-                ws.acts[consequents_[c].output].push_back({consequents_[c].term, degree});
+            for (std::size_t c = r.consequents_begin; c < r.consequents_end; ++c) {
+                const auto& k = consequents_[c];
+                if (k.collapsible) {
+                    double& kept = ws.degrees[k.slot];
+                    kept = degree > kept ? degree : kept;
+                } else {
+                    ws.acts[k.output].push_back({k.term, degree});
+                }
+            }
         }
         for (std::size_t o = 0; o < out.size(); ++o) {
-            const auto& v = out[o];
-            const auto inferred = detail::infer_output(output_functions_.data() + output_offsets_[o], ws.acts[o].data(),
-                                                       ws.acts[o].size(), v.minimum, v.maximum, v.settings,
-                                                       implication_[o], values[o]);
+            const auto inferred = infer(o, ws, values[o]);
             values[o] = inferred.value;
             ws.fired[o] = inferred.fired;
         }
@@ -280,32 +366,50 @@ private:
             for (const auto& t : v.terms) input_functions_.push_back(t.function);
         }
         for (const auto& v : spec_.outputs) {
-            output_offsets_.push_back(output_functions_.size());
+            output_term_offsets_.push_back(output_functions_.size());
             for (const auto& t : v.terms) output_functions_.push_back(t.function);
         }
         implication_.assign(spec_.outputs.size(), t_norm::minimum);
         for (const auto& b : spec_.rule_blocks) {
             for (const auto& r : b.rules) {
                 flat_rule fr;
-                fr.begin = program_.size();
-                for (const auto& node : r.antecedent)
-                    program_.push_back({node.kind, node.kind == rule_spec::op::proposition ? input_offsets_[node.variable] + node.term : 0});
-                fr.end = program_.size();
+                fr.conjunction = b.operators.conjunction;
+                fr.disjunction = b.operators.disjunction;
+                fr.book = fr.conjunction == t_norm::minimum && fr.disjunction == s_norm::maximum;
+                flatten(r, fr);
                 fr.consequents_begin = consequents_.size();
                 for (const auto& c : r.consequents) {
-                    consequents_.push_back(c);
+                    consequents_.push_back({c.output, c.term, output_term_offsets_[c.output] + c.term, false});
                     implication_[c.output] = b.operators.implication;
                 }
                 fr.consequents_end = consequents_.size();
                 fr.weight = r.weight;
-                fr.conjunction = b.operators.conjunction;
-                fr.disjunction = b.operators.disjunction;
                 depth_ = depth_ > r.antecedent.size() ? depth_ : r.antecedent.size();
                 rules_.push_back(fr);
             }
         }
+        for (std::size_t o = 0; o < spec_.outputs.size(); ++o)
+            collapsible_.push_back(detail::collapsible(spec_.outputs[o].settings.aggregation, implication_[o]));
+        for (auto& c : consequents_) c.collapsible = collapsible_[c.output];
+        samples_.resize(spec_.outputs.size());
+        for (std::size_t o = 0; o < spec_.outputs.size(); ++o) sample_output(o);
     }
 
+    static result<void> check_resolution(defuzzifier d) {
+        if (d.resolution < 1)
+            return error("fuzzy engine: a defuzzifier's resolution must be at least 1, got " + std::to_string(d.resolution));
+        return {};
+    }
+    void check_output(std::size_t output) const {
+        if (output >= output_count())
+            fail("fuzzy engine '" + spec_.name + "': no output " + std::to_string(output) + ", it has " +
+                 std::to_string(output_count()));
+    }
+
+    /// A rule's antecedent: `chain` (the propositions p0 op p1 op p2 ..., as the postfix program
+    /// p0 p1 op p2 op ..., each possibly negated: an index into mu of the workspace, which holds
+    /// 1 - mu after the plain degrees) evaluated as the same left fold; otherwise the program.
+    enum class form : unsigned char { chain_and, chain_or, program };
     struct flat_node {
         rule_spec::op kind;
         std::size_t index;
@@ -315,13 +419,85 @@ private:
         double weight = 1;
         t_norm conjunction = t_norm::minimum;
         s_norm disjunction = s_norm::maximum;
+        form shape = form::program;
+        bool book = true;  // conjunction minimum, disjunction maximum (Sect. 8.4)
     };
-    /// Runs the postfix program of rule `r` over the membership degrees `mu` on `stack` and returns
-    /// the antecedent's degree. The operators are parameters so that the book's min / max are
-    /// inlined rather than dispatched per node.
+
+    void flatten(const rule_spec& r, flat_rule& fr) {
+        const std::size_t terms = input_functions_.size();
+        // p [not] (p [not] op)* with one op kind throughout.
+        std::vector<std::size_t> chain;
+        bool is_chain = true, has_op = false;
+        rule_spec::op op = rule_spec::op::conjunction;
+        for (std::size_t k = 0; k < r.antecedent.size() && is_chain; ++k) {
+            const auto& node = r.antecedent[k];
+            if (node.kind == rule_spec::op::proposition) {
+                const bool negated = k + 1 < r.antecedent.size() && r.antecedent[k + 1].kind == rule_spec::op::negate;
+                chain.push_back(input_offsets_[node.variable] + node.term + (negated ? terms : 0));
+                if (negated) ++k;
+                // After the first proposition each must be followed by the operator.
+                if (chain.size() > 1) {
+                    if (k + 1 >= r.antecedent.size()) {
+                        is_chain = false;
+                        break;
+                    }
+                    const auto next = r.antecedent[++k].kind;
+                    if (next != rule_spec::op::conjunction && next != rule_spec::op::disjunction) is_chain = false;
+                    else if (has_op && next != op) is_chain = false;
+                    op = next;
+                    has_op = true;
+                }
+            } else {
+                is_chain = false;
+            }
+        }
+        if (is_chain && !chain.empty()) {
+            for (std::size_t k = 0; k < chain.size(); ++k)
+                if (chain[k] >= terms) negations_ = true;
+            fr.shape = op == rule_spec::op::disjunction ? form::chain_or : form::chain_and;
+            fr.begin = chain_.size();
+            chain_.insert(chain_.end(), chain.begin(), chain.end());
+            fr.end = chain_.size();
+            return;
+        }
+        fr.shape = form::program;
+        fr.begin = program_.size();
+        for (const auto& node : r.antecedent)
+            program_.push_back({node.kind, node.kind == rule_spec::op::proposition ? input_offsets_[node.variable] + node.term : 0});
+        fr.end = program_.size();
+    }
+
+    /// The antecedent's degree of rule `r`; the operators are inlined for the book's min / max.
+    double strength(const flat_rule& r, const double* mu, double* stack, bool any_nan) const {
+        if (r.book && !any_nan) {  // no NaN operand anywhere: nan_min, nan_max are min, max
+            return run(r, mu, stack, [](double a, double b) { return a < b ? a : b; },
+                       [](double a, double b) { return a > b ? a : b; });
+        }
+        if (r.book) {
+            return run(r, mu, stack, [](double a, double b) { return detail::nan_min(a, b); },
+                       [](double a, double b) { return detail::nan_max(a, b); });
+        }
+        return run(r, mu, stack, [&r](double a, double b) { return apply(r.conjunction, a, b); },
+                   [&r](double a, double b) { return apply(r.disjunction, a, b); });
+    }
     template <class Conjunction, class Disjunction>
-    double run_antecedent(const flat_rule& r, const double* mu, double* stack, Conjunction conjunction,
-                          Disjunction disjunction) const {
+    double run(const flat_rule& r, const double* mu, double* stack, Conjunction conjunction,
+               Disjunction disjunction) const {
+        if (r.shape == form::chain_and) {
+            const std::size_t* k = chain_.data() + r.begin;
+            const std::size_t* last = chain_.data() + r.end;
+            double d = mu[*k];
+            while (++k != last) d = conjunction(d, mu[*k]);
+            return d;
+        }
+        if (r.shape == form::chain_or) {
+            const std::size_t* k = chain_.data() + r.begin;
+            const std::size_t* last = chain_.data() + r.end;
+            double d = mu[*k];
+            while (++k != last) d = disjunction(d, mu[*k]);
+            return d;
+        }
+        // The postfix program on a stack.
         std::size_t top = 0;
         for (std::size_t k = r.begin; k < r.end; ++k) {
             const auto& n = program_[k];
@@ -341,14 +517,166 @@ private:
         return stack[0];
     }
 
+    /// Sizes ws for this engine (allocates only when it is smaller than needed).
+    void size(workspace& ws) const {
+        const std::size_t terms = input_functions_.size();
+        if (ws.mu.size() < 2 * terms) ws.mu.resize(2 * terms);
+        if (ws.stack.size() < depth_ + 1) ws.stack.resize(depth_ + 1);
+        if (ws.degrees.size() != output_functions_.size()) ws.degrees.assign(output_functions_.size(), 0.0);
+        if (ws.samples.size() < sample_room_) ws.samples.resize(sample_room_);
+        if (ws.acts.size() != output_count()) {
+            ws.acts.resize(output_count());
+            for (auto& a : ws.acts) a.reserve(rules_.size() + output_functions_.size());  // activations of one output
+        }
+        if (ws.fired.size() != output_count()) ws.fired.assign(output_count(), false);  // each set per evaluation
+    }
+
+    /// The sampled terms of one output: table[t * n + i] = mu_t(minimum + (i + 0.5) dx) and, for
+    /// the bisector, table[(count + t) * n + r] = mu_t(maximum - (r + 0.5) dx); [begin, end) of
+    /// each row holds its non-zero samples (the rest are 0 and add nothing). Empty (n = 0) when the
+    /// grid would be too large to keep (above max_samples): then the terms are evaluated per sample.
+    struct sampled_output {
+        int n = 0;
+        std::vector<double> table;
+        std::vector<int> begin, end;
+    };
+    static constexpr std::size_t max_samples = std::size_t{1} << 20;
+
+    void sample_output(std::size_t o) {
+        const auto& v = spec_.outputs[o];
+        sampled_output& s = samples_[o];
+        const defuzzifier d = v.settings.defuzzification;
+        const std::size_t count = v.terms.size();
+        const std::size_t rows = d.kind == defuzzifier_kind::bisector ? 2 * count : count;
+        const std::size_t n = static_cast<std::size_t>(d.resolution);
+        s = sampled_output{};
+        if (n * rows > max_samples) return;  // evaluated per sample instead
+        s.n = d.resolution;
+        s.table.resize(rows * n);
+        s.begin.resize(rows);
+        s.end.resize(rows);
+        const double dx = (v.maximum - v.minimum) / d.resolution;
+        for (std::size_t row = 0; row < rows; ++row) {
+            const membership_function& f = output_functions_[output_term_offsets_[o] + row % count];
+            double* y = s.table.data() + row * n;
+            int first = static_cast<int>(n), last = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const double x = row < count ? v.minimum + (static_cast<int>(i) + 0.5) * dx
+                                             : v.maximum - (static_cast<int>(i) + 0.5) * dx;
+                y[i] = f(x);
+                if (y[i] != 0) {  // NaN too: kept, as the direct evaluation would see it
+                    first = first < static_cast<int>(i) ? first : static_cast<int>(i);
+                    last = static_cast<int>(i) + 1;
+                }
+            }
+            s.begin[row] = first < last ? first : 0;
+            s.end[row] = first < last ? last : 0;
+        }
+        sample_room_ = 0;  // the largest n (2n for a bisector) of the outputs
+        for (std::size_t k = 0; k < samples_.size(); ++k) {
+            const std::size_t room = samples_[k].table.size() / spec_.outputs[k].terms.size();
+            sample_room_ = room > sample_room_ ? room : sample_room_;
+        }
+    }
+
+    /// Output o's value from the fired rules in ws (ws.degrees or ws.acts).
+    detail::output_value infer(std::size_t o, workspace& ws, double previous) const {
+        const auto& v = spec_.outputs[o];
+        const auto& settings = v.settings;
+        const membership_function* functions = output_functions_.data() + output_term_offsets_[o];
+        const std::size_t count = v.terms.size();
+        const double* degrees = ws.degrees.data() + output_term_offsets_[o];
+        bool fired = !ws.acts[o].empty();
+        for (std::size_t t = 0; t < count && !fired; ++t) fired = degrees[t] > 0;
+        if (!fired) return detail::finish_output(false, 0.0, settings, previous, v.minimum, v.maximum);
+        const sampled_output& s = samples_[o];
+        if (s.n == 0) {  // too large to sample in advance: the terms, evaluated per sample
+            auto& acts = ws.acts[o];
+            if (collapsible_[o])
+                for (std::size_t t = 0; t < count; ++t)
+                    if (degrees[t] > 0) acts.push_back({t, degrees[t]});
+            return detail::infer_output(functions, acts.data(), acts.size(), v.minimum, v.maximum, settings,
+                                        implication_[o], previous);
+        }
+        // The aggregated set at every sample: y_i = aggregation over the fired terms of
+        // implication(mu_t(x_i), d_t) (Eq. 8.17, Sect. 8.4.2), from the table, each term over its support.
+        const int n = s.n;
+        const bool bisector = settings.defuzzification.kind == defuzzifier_kind::bisector;
+        const std::size_t rows = bisector ? 2 : 1;
+        double* y = ws.samples.data();
+        const double dx = (v.maximum - v.minimum) / n;
+        const bool centroid = settings.defuzzification.kind == defuzzifier_kind::centroid;
+        const t_norm imp = implication_[o];
+        const bool book = collapsible_[o] && imp == t_norm::minimum;
+        // The samples any fired term touches: the centroid's sums need no others (they are 0).
+        int touched_begin = 0, touched_end = n;
+        if (centroid) {
+            touched_begin = n;
+            touched_end = 0;
+            auto touch = [&](std::size_t t) {
+                if (s.begin[t] >= s.end[t]) return;
+                touched_begin = s.begin[t] < touched_begin ? s.begin[t] : touched_begin;
+                touched_end = s.end[t] > touched_end ? s.end[t] : touched_end;
+            };
+            if (collapsible_[o]) {
+                for (std::size_t t = 0; t < count; ++t)
+                    if (degrees[t] > 0) touch(t);
+            } else {
+                for (const auto& a : ws.acts[o]) touch(a.term);
+            }
+        }
+        for (std::size_t side = 0; side < rows; ++side) {
+            double* ys = y + side * static_cast<std::size_t>(n);
+            for (int i = touched_begin; i < touched_end; ++i) ys[i] = 0.0;
+            auto add = [&](std::size_t t, double degree) {
+                const std::size_t row = side * count + t;
+                const int b = s.begin[row], e = s.end[row];
+                const double* m = s.table.data() + row * static_cast<std::size_t>(n);
+                if (book) {
+                    for (int i = b; i < e; ++i) {
+                        const double c = m[i] < degree ? m[i] : degree;  // nan_min(m, degree): degree is not NaN
+                        ys[i] = c > ys[i] ? c : ys[i];
+                    }
+                } else {
+                    for (int i = b; i < e; ++i) ys[i] = apply(settings.aggregation, ys[i], apply(imp, m[i], degree));
+                }
+            };
+            if (collapsible_[o]) {
+                for (std::size_t t = 0; t < count; ++t)
+                    if (degrees[t] > 0) add(t, degrees[t]);
+            } else {
+                for (const auto& a : ws.acts[o]) add(a.term, a.degree);
+            }
+        }
+        double value = 0;
+        if (centroid) {
+            double centroid_sum = 0, area = 0;
+            detail::centroid_sums(y, 0, touched_begin, touched_end, v.minimum, dx, centroid_sum, area);
+            value = area == 0 ? detail::nan : centroid_sum / area;
+        } else {
+            const double* yr = y + (bisector ? n : 0);
+            value = defuzzify_samples([y](int i) { return y[i]; }, [yr](int r) { return yr[r]; }, v.minimum, v.maximum,
+                                      settings.defuzzification);
+        }
+        return detail::finish_output(true, value, settings, previous, v.minimum, v.maximum);
+    }
+
     engine spec_;
-    std::vector<std::size_t> input_offsets_, output_offsets_;
+    std::vector<std::size_t> input_offsets_, output_term_offsets_;
     std::vector<membership_function> input_functions_, output_functions_;
     std::vector<flat_node> program_;
-    std::vector<rule_spec::conclusion> consequents_;
+    std::vector<std::size_t> chain_;
+    struct flat_conclusion {
+        std::size_t output, term, slot;  // slot: output_term_offsets_[output] + term
+        bool collapsible;                // collapsible_[output]
+    };
+    std::vector<flat_conclusion> consequents_;
     std::vector<flat_rule> rules_;
     std::vector<t_norm> implication_;
-    std::size_t depth_ = 0;
+    std::vector<bool> collapsible_;
+    std::vector<sampled_output> samples_;
+    std::size_t depth_ = 0, sample_room_ = 0;
+    bool negations_ = false;
 };
 
 inline result<std::vector<double>> engine::try_evaluate(std::span<const double> crisp) const {

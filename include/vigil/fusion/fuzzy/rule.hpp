@@ -17,6 +17,9 @@
 
 namespace vigil::inline VIGIL_ABI::fuzzy {
 
+// An evaluation context (the engine's) offers membership<Tag>(term), the degree of a term of the
+// variable tagged Tag, and conjoin(a, b) / disjoin(a, b), its t-norm and s-norm.
+
 /// "variable Tag is term": reads the term's membership degree from the evaluation context.
 template <class Tag>
 struct is_expr {
@@ -41,7 +44,7 @@ struct and_expr {
     L left;
     R right;
     template <class Context>
-    constexpr double operator()(const Context& c) const { return apply(c.conjunction, left(c), right(c)); }
+    constexpr double operator()(const Context& c) const { return c.conjoin(left(c), right(c)); }
     template <class... Tags>
     static constexpr bool uses_only = L::template uses_only<Tags...> && R::template uses_only<Tags...>;
 };
@@ -51,7 +54,7 @@ struct or_expr {
     L left;
     R right;
     template <class Context>
-    constexpr double operator()(const Context& c) const { return apply(c.disjunction, left(c), right(c)); }
+    constexpr double operator()(const Context& c) const { return c.disjoin(left(c), right(c)); }
     template <class... Tags>
     static constexpr bool uses_only = L::template uses_only<Tags...> && R::template uses_only<Tags...>;
 };

@@ -213,7 +213,28 @@ private:
         constexpr double membership(std::size_t term) const {
             return mu[offsets[input_index<Tag>] + term];
         }
+        constexpr double conjoin(double a, double b) const { return apply(conjunction, a, b); }
+        constexpr double disjoin(double a, double b) const { return apply(disjunction, a, b); }
     };
+    /// The same degrees with the book's operators (Sect. 8.4: AND = minimum, OR = maximum) fixed
+    /// at compile time, so that a rule's antecedent compiles to a few min / max instructions
+    /// instead of an operator switch per node.
+    struct book_context {
+        const context& c;
+        template <class Tag>
+        constexpr double membership(std::size_t term) const {
+            return c.mu[offsets[input_index<Tag>] + term];
+        }
+        static constexpr double conjoin(double a, double b) { return detail::nan_min(a, b); }
+        static constexpr double disjoin(double a, double b) { return detail::nan_max(a, b); }
+    };
+    static constexpr std::size_t output_term_count = (std::size_t{0} + ... + Out::term_count);
+    static constexpr std::array<std::size_t, output_count + 1> output_offsets = [] {
+        std::array<std::size_t, output_count + 1> o{};
+        constexpr std::array<std::size_t, output_count> sizes{Out::term_count...};
+        for (std::size_t k = 0; k < output_count; ++k) o[k + 1] = o[k] + sizes[k];
+        return o;
+    }();
 
     static constexpr evaluation<output_count> no_previous() {
         evaluation<output_count> none{};
@@ -249,12 +270,29 @@ private:
     constexpr evaluation<output_count> evaluate_accepted(const std::array<double, input_count>& crisp,
                                                          const evaluation<output_count>& previous) const {
         const context ctx = fuzzified(crisp);
+        const bool book = ctx.conjunction == t_norm::minimum && ctx.disjunction == s_norm::maximum;
+        evaluation<output_count> out{};
+        if (all_collapsible()) {
+            // Maximum aggregation: only each output term's largest degree matters (collapsible).
+            std::array<double, output_term_count> degrees{};
+            if (book) fire_degrees(book_context{ctx}, degrees, std::index_sequence_for<R...>{});
+            else fire_degrees(ctx, degrees, std::index_sequence_for<R...>{});
+            defuzzify_degrees(degrees, previous, out, std::index_sequence_for<Out...>{});
+            return out;
+        }
         std::array<std::array<detail::activation, rule_count>, output_count> acts{};
         std::array<std::size_t, output_count> counts{};
-        fire(ctx, acts, counts, std::index_sequence_for<R...>{});
-        evaluation<output_count> out{};
+        if (book) fire(book_context{ctx}, acts, counts, std::index_sequence_for<R...>{});
+        else fire(ctx, acts, counts, std::index_sequence_for<R...>{});
         defuzzify_all(acts, counts, previous, out, std::index_sequence_for<Out...>{});
         return out;
+    }
+
+    /// Whether every output aggregates by maximum, so that fired rules merge per term (detail::collapsible).
+    constexpr bool all_collapsible() const {
+        return std::apply(
+            [&](const auto&... v) { return (detail::collapsible(v.settings.aggregation, operators.implication) && ...); },
+            output_variables);
     }
 
     /// The membership degrees of accepted inputs, with the engine's operators.
@@ -270,8 +308,8 @@ private:
     /// whether its term index is within its variable's terms.
     struct term_check {
         bool* ok;
-        t_norm conjunction = t_norm::minimum;
-        s_norm disjunction = s_norm::maximum;
+        static constexpr double conjoin(double, double) { return 0.0; }
+        static constexpr double disjoin(double, double) { return 0.0; }
         template <class Tag>
         constexpr double membership(std::size_t term) const {
             constexpr std::array<std::size_t, input_count> sizes{In::term_count...};
@@ -334,13 +372,55 @@ private:
         return d;
     }
 
-    template <std::size_t... G>
-    constexpr void fire(const context& ctx, std::array<std::array<detail::activation, rule_count>, output_count>& acts,
+    /// Fires every rule (Eq. 8.17) and keeps, per output term, the largest degree of a rule that
+    /// fired (0: none).
+    template <class Context, std::size_t... G>
+    constexpr void fire_degrees(const Context& ctx, std::array<double, output_term_count>& degrees,
+                                std::index_sequence<G...>) const {
+        (fire_degrees_group<G>(ctx, degrees), ...);
+    }
+    template <std::size_t G, class Context>
+    constexpr void fire_degrees_group(const Context& ctx, std::array<double, output_term_count>& degrees) const {
+        using traits = detail::rule_group_traits<std::tuple_element_t<G, std::tuple<R...>>>;
+        constexpr std::size_t o = output_index<typename traits::rule_type::output_tag>;
+        const auto* first = traits::begin(std::get<G>(rule_groups));
+        for (std::size_t i = 0; i < traits::size; ++i) {
+            const double degree = first[i].weight * first[i].condition(ctx);
+            double& kept = degrees[output_offsets[o] + first[i].term];
+            if (detail::fires(degree) && degree > kept) kept = degree;
+        }
+    }
+    template <std::size_t... O>
+    constexpr void defuzzify_degrees(const std::array<double, output_term_count>& degrees,
+                                     const evaluation<output_count>& previous, evaluation<output_count>& result,
+                                     std::index_sequence<O...>) const {
+        (defuzzify_degrees_one<O>(degrees, previous.values[O], result), ...);
+    }
+    template <std::size_t O>
+    constexpr void defuzzify_degrees_one(const std::array<double, output_term_count>& degrees, double previous,
+                                         evaluation<output_count>& result) const {
+        using variable_type = std::tuple_element_t<O, std::tuple<Out...>>;
+        const auto& v = std::get<O>(output_variables);
+        std::array<detail::activation, variable_type::term_count> acts{};
+        std::array<membership_function, variable_type::term_count> functions{};
+        std::size_t count = 0;
+        for (std::size_t t = 0; t < variable_type::term_count; ++t) {
+            functions[t] = v.terms[t].function;
+            if (const double d = degrees[output_offsets[O] + t]; d > 0) acts[count++] = {t, d};
+        }
+        const auto out = detail::infer_output(functions.data(), acts.data(), count, v.minimum, v.maximum, v.settings,
+                                              operators.implication, previous);
+        result.values[O] = out.value;
+        result.fired[O] = out.fired;
+    }
+
+    template <class Context, std::size_t... G>
+    constexpr void fire(const Context& ctx, std::array<std::array<detail::activation, rule_count>, output_count>& acts,
                         std::array<std::size_t, output_count>& counts, std::index_sequence<G...>) const {
         (fire_group<G>(ctx, acts, counts), ...);
     }
-    template <std::size_t G>
-    constexpr void fire_group(const context& ctx,
+    template <std::size_t G, class Context>
+    constexpr void fire_group(const Context& ctx,
                               std::array<std::array<detail::activation, rule_count>, output_count>& acts,
                               std::array<std::size_t, output_count>& counts) const {
         using traits = detail::rule_group_traits<std::tuple_element_t<G, std::tuple<R...>>>;

@@ -114,17 +114,34 @@ constexpr int end_sample_at_or_before(double v, double minimum, double dx, int n
     return static_cast<int>(t < 0 ? 0 : t) + 2;
 }
 
+/// fuzzylite's running sums of the centroid (Eq. 8.18) over the samples y[i - offset] at
+/// x_i = minimum + (i + 0.5) dx, i in [begin, end), in its order and with its expressions, so
+/// that the sums are bit-identical to fuzzylite's. Samples outside [begin, end) must be 0: they
+/// add exactly nothing (0 y x_i is +-0), so the caller passes only the range a term touched.
+constexpr void centroid_sums(const double* y, int offset, int begin, int end, double minimum, double dx,
+                             double& centroid_sum, double& area) {
+    double middle = begin + 0.5;  // i + 0.5, exact
+    for (int i = begin; i < end; ++i, middle += 1.0) {
+        const double x = minimum + middle * dx;
+        const double v = y[i - offset];
+        centroid_sum += v * x;
+        area += v;
+    }
+}
+
 /// The centroid of Eq. 8.18 with fuzzylite's sampling, computed term by term over blocks of
 /// samples: each activation is evaluated only on the samples of its support (elsewhere its
 /// implication is exactly 0 and leaves the aggregate unchanged), with the shape dispatched once
-/// per term, linear pieces as multiplications by a precomputed slope and the sums split four
-/// ways. Equal to defuzzify(centroid) — and to fuzzylite — up to rounding (~1e-15).
+/// per term, and the linear pieces of triangles, trapezoids and ramps found by a few tolerant
+/// comparisons and then evaluated by membership_function's own expression, branch-free. The
+/// aggregate at every sample is fuzzylite's value bit for bit and the sums are fuzzylite's
+/// (centroid_sums): the result equals fuzzylite's.
 constexpr double block_centroid(const membership_function* terms, const activation* acts, std::size_t count,
                                 double minimum, double maximum, int n, t_norm implication, s_norm aggregation) {
     constexpr int block = 1024;
     const double dx = (maximum - minimum) / n;
-    double area = 0, centroid_sum = 0;  // sum y_i, sum i y_i
-    double buffer[block] = {};
+    double area = 0, centroid_sum = 0;
+    double buffer[block];  // samples [start, stop): zeroed per block, not 8 KiB per call
     const bool book = aggregation == s_norm::maximum && implication == t_norm::minimum;
     for (int start = 0; start < n; start += block) {
         const int stop = start + block < n ? start + block : n;
@@ -146,7 +163,7 @@ constexpr double block_centroid(const membership_function* terms, const activati
                 if (book) {
                     for (int i = b; i < e; ++i) {
                         const double m = value(minimum + (i + 0.5) * dx);
-                        const double clipped = m < degree ? m : degree;
+                        const double clipped = m < degree ? m : degree;  // nan_min(m, degree): degree is not NaN
                         double& y = buffer[i - start];
                         y = clipped > y ? clipped : y;
                     }
@@ -158,39 +175,9 @@ constexpr double block_centroid(const membership_function* terms, const activati
                     }
                 }
             };
-            // value(x) = (x - origin) * slope, capped at cap (<= 1): in the book's operators an
-            // incremental affine sequence (rounding differs from the direct formula by ~1e-13).
-            auto run_linear = [&](int b, int e, double origin, double slope, double cap) {
-                if (book) {
-                    const double limit = cap < degree ? cap : degree;
-                    double v = (minimum + (b + 0.5) * dx - origin) * slope;
-                    const double step = dx * slope;
-                    for (int i = b; i < e; ++i, v += step) {
-                        const double clipped = v < limit ? v : limit;
-                        double& y = buffer[i - start];
-                        y = clipped > y ? clipped : y;
-                    }
-                } else {
-                    run(b, e, [&](double x) {
-                        const double v = (x - origin) * slope;
-                        return v < cap ? v : cap;
-                    });
-                }
-            };
-            auto run_constant = [&](int b, int e, double value) {
-                if (book) {
-                    const double clipped = value < degree ? value : degree;
-                    for (int i = b; i < e; ++i) {
-                        double& y = buffer[i - start];
-                        y = clipped > y ? clipped : y;
-                    }
-                } else {
-                    run(b, e, [&](double) { return value; });
-                }
-            };
             // Piecewise-linear shapes: the piece a sample falls in (fuzzylite's tolerant tests, in
-            // their order) is monotone in x, so binary searches split [i0, i1) into pieces and each
-            // piece runs one branch-free formula, the same expression as membership_function's.
+            // their order) is monotone in x, so the pieces split [i0, i1) into runs and each run
+            // evaluates one branch-free expression, membership_function's own for that piece.
             // `hints` are the x where piece k ends (k = 0 .. count - 2); the exact end is found by
             // walking from the hint's sample, so a few evaluations of piece_of suffice.
             auto pieces = [&](int count_pieces, auto piece_of, auto value_in, std::initializer_list<double> hints) {
@@ -210,8 +197,9 @@ constexpr double block_centroid(const membership_function* terms, const activati
             };
             constexpr double tol = comparison_tolerance;
             const double h = f.height;
+            auto constant = [&](int from, int to, double v) { run(from, to, [v](double) { return v; }); };
             switch (f.kind) {
-                case shape::triangle: {
+                case shape::triangle: {  // membership_function::evaluate<shape::triangle>, piece by piece
                     const double a = f.p[0], bb = f.p[1], c = f.p[2];
                     pieces(
                         5,
@@ -224,19 +212,19 @@ constexpr double block_centroid(const membership_function* terms, const activati
                         },
                         [&](int k, int from, int to) {
                             if (k == 1) {
-                                if (a == -inf) run_constant(from, to, h);
-                                else run_linear(from, to, a, h / (bb - a), h);
+                                if (a == -inf) constant(from, to, h * 1.0);
+                                else run(from, to, [&](double x) { return h * (x - a) / (bb - a); });
                             } else if (k == 2) {
-                                run_constant(from, to, h);
+                                constant(from, to, h * 1.0);
                             } else if (k == 3) {
-                                if (c == inf) run_constant(from, to, h);
-                                else run_linear(from, to, c, -(h / (c - bb)), h);
+                                if (c == inf) constant(from, to, h * 1.0);
+                                else run(from, to, [&](double x) { return h * (c - x) / (c - bb); });
                             }
                         },
                         {a - tol, bb - tol, bb + tol, c + tol});
                     break;
                 }
-                case shape::trapezoid: {
+                case shape::trapezoid: {  // membership_function::evaluate<shape::trapezoid>
                     const double a = f.p[0], bb = f.p[1], c = f.p[2], d = f.p[3];
                     pieces(
                         6,
@@ -250,12 +238,16 @@ constexpr double block_centroid(const membership_function* terms, const activati
                         },
                         [&](int k, int from, int to) {
                             if (k == 1) {
-                                if (a == -inf) run_constant(from, to, h);
-                                else run_linear(from, to, a, h / (bb - a), h);
+                                if (a == -inf) constant(from, to, h * 1.0);
+                                else
+                                    run(from, to, [&](double x) {
+                                        const double r = (x - a) / (bb - a);
+                                        return h * (r < 1.0 ? r : 1.0);
+                                    });
                             } else if (k == 2 || (k >= 3 && d == inf)) {
-                                run_constant(from, to, h);
+                                constant(from, to, h * 1.0);
                             } else if (k == 3) {
-                                run_linear(from, to, d, -(h / (d - c)), h);
+                                run(from, to, [&](double x) { return h * (d - x) / (d - c); });
                             }
                         },
                         {a - tol, bb - tol, c + tol, d - tol, d + tol});
@@ -263,7 +255,7 @@ constexpr double block_centroid(const membership_function* terms, const activati
                 }
                 case shape::left_trapezoid:
                 case shape::right_trapezoid:
-                case shape::ramp: {
+                case shape::ramp: {  // membership_function::ramp_value
                     const double st = f.kind == shape::left_trapezoid ? f.p[1] : f.p[0];
                     const double en = f.kind == shape::left_trapezoid ? f.p[0] : f.p[1];
                     if (near(st, en, tol)) break;  // 0 everywhere
@@ -272,8 +264,8 @@ constexpr double block_centroid(const membership_function* terms, const activati
                             3,
                             [&](double x) { return less_equal(x, st, tol) ? 0 : greater_equal(x, en, tol) ? 2 : 1; },
                             [&](int k, int from, int to) {
-                                if (k == 1) run_linear(from, to, st, h / (en - st), h);
-                                else if (k == 2) run_constant(from, to, h);
+                                if (k == 1) run(from, to, [&](double x) { return h * (x - st) / (en - st); });
+                                else if (k == 2) constant(from, to, h * 1.0);
                             },
                             {st + tol, en - tol});
                     } else {
@@ -281,8 +273,8 @@ constexpr double block_centroid(const membership_function* terms, const activati
                             3,
                             [&](double x) { return greater_equal(x, st, tol) ? 2 : less_equal(x, en, tol) ? 0 : 1; },
                             [&](int k, int from, int to) {
-                                if (k == 0) run_constant(from, to, h);
-                                else if (k == 1) run_linear(from, to, st, -(h / (st - en)), h);
+                                if (k == 0) constant(from, to, h * 1.0);
+                                else if (k == 1) run(from, to, [&](double x) { return h * (st - x) / (st - en); });
                             },
                             {en + tol, st - tol});
                     }
@@ -293,7 +285,7 @@ constexpr double block_centroid(const membership_function* terms, const activati
                     pieces(
                         3, [&](double x) { return !greater_equal(x, st, tol) ? 0 : !less_equal(x, en, tol) ? 2 : 1; },
                         [&](int k, int from, int to) {
-                            if (k == 1) run_constant(from, to, h);
+                            if (k == 1) constant(from, to, h * 1.0);
                         },
                         {st - tol, en + tol});
                     break;
@@ -303,29 +295,10 @@ constexpr double block_centroid(const membership_function* terms, const activati
                     break;
             }
         }
-        // sum x_i y_i = minimum A + dx sum (i + 0.5) y_i: accumulate A = sum y_i and sum i y_i (i is
-        // exact in double) in four partial sums that break the addition chains. The order differs
-        // from fuzzylite's single running sum by rounding only (~1e-15 relative).
-        double s[4] = {0, 0, 0, 0}, a4[4] = {0, 0, 0, 0};
-        int i = touched_begin;
-        const int last = touched_end;
-        double index = i;
-        for (; i + 4 <= last; i += 4, index += 4)
-            for (int j = 0; j < 4; ++j) {
-                const double y = buffer[i + j - start];
-                s[j] += y * (index + j);
-                a4[j] += y;
-            }
-        for (; i < last; ++i, index += 1) {
-            const double y = buffer[i - start];
-            s[0] += y * index;
-            a4[0] += y;
-        }
-        centroid_sum += (s[0] + s[1]) + (s[2] + s[3]);  // here: sum of i y_i
-        area += (a4[0] + a4[1]) + (a4[2] + a4[3]);
+        centroid_sums(buffer, start, touched_begin, touched_end, minimum, dx, centroid_sum, area);
     }
     if (area == 0) return nan;
-    return minimum + dx * (centroid_sum / area + 0.5);
+    return centroid_sum / area;
 }
 
 struct output_value {
@@ -333,12 +306,21 @@ struct output_value {
     bool fired;
 };
 
+/// An output's value once defuzzified (`value`, if `fired`): when no rule fired, the previous
+/// value if lock_previous and previous is not NaN, else default_value; clamped under lock_range.
+constexpr output_value finish_output(bool fired, double value, const output_settings& s, double previous,
+                                     double minimum, double maximum) {
+    if (!fired) value = s.lock_previous && !is_nan(previous) ? previous : s.default_value;
+    if (s.lock_range) value = value > maximum ? maximum : (value < minimum ? minimum : value);
+    return {value, fired};
+}
+
 /// Defuzzifies one output from its activations (modified in place when collapsible). When no
 /// rule fired: the previous value if lock_previous and previous is not NaN, else default_value.
 constexpr output_value infer_output(const membership_function* terms, activation* acts, std::size_t count,
                                     double minimum, double maximum, const output_settings& s, t_norm implication,
                                     double previous) {
-    double value;
+    double value = 0;
     const bool fired = count > 0;
     if (fired) {
         if (collapsible(s.aggregation, implication)) count = collapse(acts, count);
@@ -349,13 +331,8 @@ constexpr output_value infer_output(const membership_function* terms, activation
         else
             value = defuzzify(aggregated_set{terms, acts, count, implication, s.aggregation}, minimum, maximum,
                               s.defuzzification);
-    } else if (s.lock_previous && !is_nan(previous)) {
-        value = previous;
-    } else {
-        value = s.default_value;
     }
-    if (s.lock_range) value = value > maximum ? maximum : (value < minimum ? minimum : value);
-    return {value, fired};
+    return finish_output(fired, value, s, previous, minimum, maximum);
 }
 
 }  // namespace vigil::inline VIGIL_ABI::fuzzy::detail

@@ -96,16 +96,10 @@ constexpr bool less_equal(double a, double b, double tolerance) { return near(a,
 constexpr bool greater(double a, double b, double tolerance) { return !near(a, b, tolerance) && a > b; }
 constexpr bool greater_equal(double a, double b, double tolerance) { return near(a, b, tolerance) || a > b; }
 
-// fuzzylite's Op::min / Op::max: a NaN operand yields the other one.
-constexpr double nan_min(double a, double b) {
-    if (a != a) return b;
-    if (b != b) return a;
-    return a < b ? a : b;
-}
-constexpr double nan_max(double a, double b) {
-    if (a != a) return b;
-    if (b != b) return a;
-    return a > b ? a : b;
-}
+// fuzzylite's Op::min / Op::max: a NaN operand yields the other one. Written as one select
+// around the plain comparison (a < b is false when a is NaN, giving b), which compilers emit
+// without branches.
+constexpr double nan_min(double a, double b) { return b != b ? a : (a < b ? a : b); }
+constexpr double nan_max(double a, double b) { return b != b ? a : (a > b ? a : b); }
 
 }  // namespace vigil::inline VIGIL_ABI::fuzzy::detail
