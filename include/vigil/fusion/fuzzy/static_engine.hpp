@@ -228,6 +228,17 @@ private:
         static constexpr double conjoin(double a, double b) { return detail::nan_min(a, b); }
         static constexpr double disjoin(double a, double b) { return detail::nan_max(a, b); }
     };
+    /// book_context when no degree is NaN (the usual case: NaN inputs are rejected): fuzzylite's
+    /// NaN-aware min / max are then the plain ones, one instruction each.
+    struct book_context_no_nan {
+        const context& c;
+        template <class Tag>
+        constexpr double membership(std::size_t term) const {
+            return c.mu[offsets[input_index<Tag>] + term];
+        }
+        static constexpr double conjoin(double a, double b) { return a < b ? a : b; }
+        static constexpr double disjoin(double a, double b) { return a > b ? a : b; }
+    };
     static constexpr std::size_t output_term_count = (std::size_t{0} + ... + Out::term_count);
     static constexpr std::array<std::size_t, output_count + 1> output_offsets = [] {
         std::array<std::size_t, output_count + 1> o{};
@@ -271,11 +282,14 @@ private:
                                                          const evaluation<output_count>& previous) const {
         const context ctx = fuzzified(crisp);
         const bool book = ctx.conjunction == t_norm::minimum && ctx.disjunction == s_norm::maximum;
+        bool any_nan = false;
+        for (double m : ctx.mu) any_nan |= detail::is_nan(m);
         evaluation<output_count> out{};
         if (all_collapsible()) {
             // Maximum aggregation: only each output term's largest degree matters (collapsible).
             std::array<double, output_term_count> degrees{};
-            if (book) fire_degrees(book_context{ctx}, degrees, std::index_sequence_for<R...>{});
+            if (book && !any_nan) fire_degrees(book_context_no_nan{ctx}, degrees, std::index_sequence_for<R...>{});
+            else if (book) fire_degrees(book_context{ctx}, degrees, std::index_sequence_for<R...>{});
             else fire_degrees(ctx, degrees, std::index_sequence_for<R...>{});
             defuzzify_degrees(degrees, previous, out, std::index_sequence_for<Out...>{});
             return out;

@@ -2,7 +2,9 @@
 // run-time engines: firing (Eq. 8.17), implication, aggregation (Sect. 8.4.2), defuzzification.
 #pragma once
 
+#include <bit>
 #include <cstddef>
+#include <cstdint>
 #include <initializer_list>
 
 #include "vigil/core/config.hpp"
@@ -114,6 +116,13 @@ constexpr int end_sample_at_or_before(double v, double minimum, double dx, int n
     return static_cast<int>(t < 0 ? 0 : t) + 2;
 }
 
+/// Whether v is a positive power of two whose reciprocal is a normal double (then a / v and
+/// a * (1 / v) are the same real number, so equal after rounding, for every a).
+constexpr bool is_power_of_two(double v) {
+    if (!(v > 0x1p-1022 && v < 0x1p1022)) return false;
+    return (std::bit_cast<std::uint64_t>(v) & 0x000fffffffffffffull) == 0;
+}
+
 /// fuzzylite's running sums of the centroid (Eq. 8.18) over the samples y[i - offset] at
 /// x_i = minimum + (i + 0.5) dx, i in [begin, end), in its order and with its expressions, so
 /// that the sums are bit-identical to fuzzylite's. Samples outside [begin, end) must be 0: they
@@ -197,28 +206,47 @@ constexpr double block_centroid(const membership_function* terms, const activati
             };
             constexpr double tol = comparison_tolerance;
             const double h = f.height;
+            // fuzzylite's tolerant comparisons (math.hpp) of a sample x, which is finite: then
+            // near(x, v) is x == v || |x - v| < tol (its NaN clause cannot hold), fewer instructions.
+            auto eq = [](double x, double v) { return x == v || abs(x - v) < tol; };
+            auto lt = [&](double x, double v) { return !eq(x, v) && x < v; };
+            auto gt = [&](double x, double v) { return !eq(x, v) && x > v; };
+            auto le = [&](double x, double v) { return eq(x, v) || x < v; };
+            auto ge = [&](double x, double v) { return eq(x, v) || x > v; };
             auto constant = [&](int from, int to, double v) { run(from, to, [v](double) { return v; }); };
+            // run(from, to, numerator(x) / divisor), with fuzzylite's division, or, when the
+            // divisor is a power of two, the multiplication by its reciprocal: the same real
+            // number, correctly rounded both ways, so bit-identical (the book's output triangles
+            // are a quarter of the range wide) and without a division per sample.
+            auto linear = [&](int from, int to, auto numerator, double divisor) {
+                if (is_power_of_two(divisor)) {
+                    const double reciprocal = 1.0 / divisor;
+                    run(from, to, [&](double x) { return numerator(x) * reciprocal; });
+                } else {
+                    run(from, to, [&](double x) { return numerator(x) / divisor; });
+                }
+            };
             switch (f.kind) {
                 case shape::triangle: {  // membership_function::evaluate<shape::triangle>, piece by piece
                     const double a = f.p[0], bb = f.p[1], c = f.p[2];
                     pieces(
                         5,
                         [&](double x) {
-                            if (less(x, a, tol)) return 0;
-                            if (greater(x, c, tol)) return 4;
-                            if (near(x, bb, tol)) return 2;
-                            if (less(x, bb, tol)) return 1;
+                            if (lt(x, a)) return 0;
+                            if (gt(x, c)) return 4;
+                            if (eq(x, bb)) return 2;
+                            if (lt(x, bb)) return 1;
                             return 3;
                         },
                         [&](int k, int from, int to) {
                             if (k == 1) {
                                 if (a == -inf) constant(from, to, h * 1.0);
-                                else run(from, to, [&](double x) { return h * (x - a) / (bb - a); });
+                                else linear(from, to, [&](double x) { return h * (x - a); }, bb - a);
                             } else if (k == 2) {
                                 constant(from, to, h * 1.0);
                             } else if (k == 3) {
                                 if (c == inf) constant(from, to, h * 1.0);
-                                else run(from, to, [&](double x) { return h * (c - x) / (c - bb); });
+                                else linear(from, to, [&](double x) { return h * (c - x); }, c - bb);
                             }
                         },
                         {a - tol, bb - tol, bb + tol, c + tol});
@@ -229,11 +257,11 @@ constexpr double block_centroid(const membership_function* terms, const activati
                     pieces(
                         6,
                         [&](double x) {
-                            if (less(x, a, tol)) return 0;
-                            if (greater(x, d, tol)) return 5;
-                            if (less(x, bb, tol)) return 1;
-                            if (less_equal(x, c, tol)) return 2;
-                            if (less(x, d, tol)) return 3;
+                            if (lt(x, a)) return 0;
+                            if (gt(x, d)) return 5;
+                            if (lt(x, bb)) return 1;
+                            if (le(x, c)) return 2;
+                            if (lt(x, d)) return 3;
                             return 4;
                         },
                         [&](int k, int from, int to) {
@@ -247,7 +275,7 @@ constexpr double block_centroid(const membership_function* terms, const activati
                             } else if (k == 2 || (k >= 3 && d == inf)) {
                                 constant(from, to, h * 1.0);
                             } else if (k == 3) {
-                                run(from, to, [&](double x) { return h * (d - x) / (d - c); });
+                                linear(from, to, [&](double x) { return h * (d - x); }, d - c);
                             }
                         },
                         {a - tol, bb - tol, c + tol, d - tol, d + tol});
@@ -262,19 +290,19 @@ constexpr double block_centroid(const membership_function* terms, const activati
                     if (less(st, en, tol)) {
                         pieces(
                             3,
-                            [&](double x) { return less_equal(x, st, tol) ? 0 : greater_equal(x, en, tol) ? 2 : 1; },
+                            [&](double x) { return le(x, st) ? 0 : ge(x, en) ? 2 : 1; },
                             [&](int k, int from, int to) {
-                                if (k == 1) run(from, to, [&](double x) { return h * (x - st) / (en - st); });
+                                if (k == 1) linear(from, to, [&](double x) { return h * (x - st); }, en - st);
                                 else if (k == 2) constant(from, to, h * 1.0);
                             },
                             {st + tol, en - tol});
                     } else {
                         pieces(
                             3,
-                            [&](double x) { return greater_equal(x, st, tol) ? 2 : less_equal(x, en, tol) ? 0 : 1; },
+                            [&](double x) { return ge(x, st) ? 2 : le(x, en) ? 0 : 1; },
                             [&](int k, int from, int to) {
                                 if (k == 0) constant(from, to, h * 1.0);
-                                else if (k == 1) run(from, to, [&](double x) { return h * (st - x) / (st - en); });
+                                else if (k == 1) linear(from, to, [&](double x) { return h * (st - x); }, st - en);
                             },
                             {en + tol, st - tol});
                     }
@@ -283,7 +311,7 @@ constexpr double block_centroid(const membership_function* terms, const activati
                 case shape::rectangle: {
                     const double st = f.p[0], en = f.p[1];
                     pieces(
-                        3, [&](double x) { return !greater_equal(x, st, tol) ? 0 : !less_equal(x, en, tol) ? 2 : 1; },
+                        3, [&](double x) { return !ge(x, st) ? 0 : !le(x, en) ? 2 : 1; },
                         [&](int k, int from, int to) {
                             if (k == 1) constant(from, to, h * 1.0);
                         },
