@@ -7,6 +7,8 @@ target_link_libraries(vigil_catch_main PUBLIC Catch2::Catch2 vigil_program)
 # Every folder tests/<layer>/ mirrors include/vigil/<layer>/ (tests/interop: vigil/interop/, whose
 # OpenCV bridge is tested where OpenCV is found): its *.cpp files form one test
 # program vigil_test_<layer>. New test files are picked up without editing this file.
+# tests/allocation is not a layer but a program of its own in the same way: its global operator
+# new counts allocations (counting_new.hpp), for the "no allocation per frame" tests.
 file(GLOB VIGIL_TEST_LAYERS LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
 set(VIGIL_NOT_LAYERS static header consumer support compile_fail fuzz noexcept)
 foreach(layer IN LISTS VIGIL_TEST_LAYERS)

@@ -261,3 +261,42 @@ TEST_CASE("fuzzy engine: try_input_index names the engine, the missing variable 
     CHECK(e.input_index("angle") == 2);
     CHECK(e.try_output_index("risk").value() == 0);
 }
+
+TEST_CASE("fuzzy engine: runtime_engine::set_defuzzifier and try_make(spec, defuzzifier), by hand") {
+    // x = 2: only rule 1 fires, degree 1, so the output set is lo = ramp(1, 0): mu(y) = 1 - y on [0, 1].
+    // Samples at (i + 0.5) / n. Resolution 4: y = .125 .375 .625 .875, mu = .875 .625 .375 .125.
+    //   centroid: (.125 .875 + .375 .625 + .625 .375 + .875 .125) / 2 = .6875 / 2 = .34375
+    //   bisector: left .125 (A_l .875); then right .875, .625, .375 (A_r .125, .5, 1.125):
+    //             (.875 .375 + 1.125 .125) / 2 = .234375
+    //   smallest / largest / mean of maximum: the first sample, .125
+    // Resolution 8: sum mu = 4, sum y mu = 4 - (1 + 9 + 25 + 49 + 81 + 121 + 169 + 225) / 256 = 1.34375: .3359375
+    fz::runtime_engine e(fz::to_engine(engine));
+    const std::vector<double> in{2.0};
+    CHECK(e.defuzzification(0) == fz::centroid(4));
+    CHECK(e.evaluate(in)[0] == 0.34375);
+    const std::pair<fz::defuzzifier, double> cases[] = {
+        {fz::bisector(4), 0.234375},           {fz::smallest_of_maximum(4), 0.125}, {fz::largest_of_maximum(4), 0.125},
+        {fz::mean_of_maximum(4), 0.125},       {fz::centroid(8), 0.3359375},        {fz::centroid(4), 0.34375},
+    };
+    for (const auto& c : cases) {
+        const auto d = c.first;
+        const double expected = c.second;
+        INFO(fz::fll_name(d.kind) << " " << d.resolution);
+        e.set_defuzzifier(0, d);
+        CHECK(e.defuzzification(0) == d);
+        CHECK(e.evaluate(in)[0] == Approx(expected).margin(1e-15));
+        CHECK(fz::runtime_engine(fz::to_engine(engine), d).evaluate(in)[0] == Approx(expected).margin(1e-15));
+    }
+    // A resolution below 1 (it may come from a configuration): the error, the engine unchanged.
+    const auto refused = e.try_set_defuzzifier(0, fz::centroid(0));
+    REQUIRE(!refused.has_value());
+    CHECK(vigil_test::message_of(refused) == "fuzzy engine: a defuzzifier's resolution must be at least 1, got 0");
+    CHECK(e.defuzzification(0) == fz::centroid(4));
+    CHECK(e.evaluate(in)[0] == 0.34375);
+    CHECK_THROWS_WITH(e.set_defuzzifier(fz::bisector(-3)), "fuzzy engine: a defuzzifier's resolution must be at least 1, got -3");
+    const auto not_made = fz::runtime_engine::try_make(fz::to_engine(engine), fz::centroid(0));
+    REQUIRE(!not_made.has_value());
+    CHECK(vigil_test::message_of(not_made) == "fuzzy engine: a defuzzifier's resolution must be at least 1, got 0");
+    // An output index out of range is a broken precondition.
+    CHECK_THROWS_WITH(e.set_defuzzifier(1, fz::centroid()), "fuzzy engine 'engine': no output 1, it has 1");
+}

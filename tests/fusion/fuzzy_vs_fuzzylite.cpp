@@ -182,6 +182,72 @@ TEST_CASE("fuzzy vs fuzzylite: vigil's FLL test engines (all term classes, norms
     }
 }
 
+namespace {
+/// fuzzylite's own defuzzifier object for `d` (set through its API, not through vigil's FLL text).
+fl::Defuzzifier* fuzzylite_defuzzifier(fz::defuzzifier d) {
+    switch (d.kind) {
+        case fz::defuzzifier_kind::centroid: return new fl::Centroid(d.resolution);
+        case fz::defuzzifier_kind::bisector: return new fl::Bisector(d.resolution);
+        case fz::defuzzifier_kind::smallest_of_maximum: return new fl::SmallestOfMaximum(d.resolution);
+        case fz::defuzzifier_kind::largest_of_maximum: return new fl::LargestOfMaximum(d.resolution);
+        case fz::defuzzifier_kind::mean_of_maximum: return new fl::MeanOfMaximum(d.resolution);
+    }
+    return nullptr;
+}
+}  // namespace
+
+TEST_CASE("fuzzy vs fuzzylite: runtime_engine::set_defuzzifier and try_make(spec, defuzzifier), fuzzylite set by its API") {
+    // The engines are built with the default centroid 100, then switched; fuzzylite gets the same
+    // defuzzifier through OutputVariable::setDefuzzifier. Bit for bit: the sampled terms are
+    // fuzzylite's memberships at fuzzylite's sample points, aggregated and summed in its order.
+    const fz::defuzzifier choices[] = {fz::bisector(1000), fz::mean_of_maximum(100), fz::centroid(1000),
+                                       fz::smallest_of_maximum(37), fz::largest_of_maximum(250), fz::centroid(7)};
+    const auto yaws = grid(-65, 65, 9), distances = grid(0, 100, 11), angles = grid(-60, 60, 9);
+    const auto spec = fz::to_engine(cr::three_input_engine, "risk45");
+    fz::runtime_engine switched(spec);
+    for (const auto d : choices) {
+        switched.set_defuzzifier(0, d);
+        CHECK(switched.defuzzification(0) == d);
+        CHECK(switched.spec().outputs[0].settings.defuzzification == d);
+        const fz::runtime_engine built(spec, d);  // the option when building
+        vigil_test::fuzzylite_engine peer(fz::to_fll(spec));
+        peer.get().getOutputVariable(0)->setDefuzzifier(fuzzylite_defuzzifier(d));
+        auto ws = switched.make_workspace();
+        int identical = 0, total = 0;
+        for (double y : yaws)
+            for (double dist : distances)
+                for (double a : angles) {
+                    const std::vector<double> in{y, dist, a};
+                    const double theirs = peer.evaluate(in)[0];
+                    const double ours = switched.evaluate(in, ws)[0];
+                    const double ours_built = built.evaluate(in)[0];
+                    ++total;
+                    identical += (ours == theirs || (std::isnan(ours) && std::isnan(theirs))) && ours_built == ours;
+                }
+        INFO(fz::fll_name(d.kind) << " " << d.resolution);
+        CHECK(identical == total);
+    }
+    // The FLL engine with algebraic-sum aggregation (no merging per term) and every term class.
+    const std::string shapes = vigil_test::fusion_data("shapes.fll");
+    REQUIRE(!shapes.empty());
+    fz::runtime_engine ours(fz::parse_fll(shapes, "shapes.fll"));
+    for (const auto d : {fz::bisector(300), fz::mean_of_maximum(1000), fz::centroid(1000)}) {
+        REQUIRE(ours.try_set_defuzzifier(d).has_value());  // every output
+        vigil_test::fuzzylite_engine peer(shapes);
+        for (std::size_t o = 0; o < ours.output_count(); ++o)
+            peer.get().getOutputVariable(o)->setDefuzzifier(fuzzylite_defuzzifier(d));
+        int same = 0, total = 0;
+        for (double x : grid(-6, 6, 49))
+            for (double z : grid(-0.1, 1.1, 13)) {
+                const auto theirs = peer.evaluate({x, z});
+                const auto mine = ours.evaluate(std::vector<double>{x, z});
+                for (std::size_t o = 0; o < mine.size(); ++o, ++total) same += agree(mine[o], theirs[o]);
+            }
+        INFO(fz::fll_name(d.kind) << " " << d.resolution);
+        CHECK(same == total);
+    }
+}
+
 TEST_CASE("fuzzy vs fuzzylite: every membership function on a dense grid, bit for bit") {
     const std::string text = vigil_test::fusion_data("shapes.fll");
     const auto ours = fz::parse_fll(text, "shapes.fll");
