@@ -323,11 +323,16 @@ public:
         const std::size_t* chain = chain_.data();
         for (const auto& r : rules_) {
             double antecedent;
-            if (r.shape == form::chain_and && r.book && !any_nan) {  // the common rule, inline: a min per `and`
-                const std::size_t* k = chain + r.begin;
-                const std::size_t* last = chain + r.end;
+            if (r.shape == form::minimum_of && r.book && !any_nan) {  // the common rule, inline: a min per `and`
+                const std::size_t* k = chain + r.chain_begin;
+                const std::size_t* last = chain + r.chain_end;
                 antecedent = mu[*k];
                 while (++k != last) antecedent = mu[*k] < antecedent ? mu[*k] : antecedent;
+            } else if (r.shape == form::maximum_of && r.book && !any_nan) {
+                const std::size_t* k = chain + r.chain_begin;
+                const std::size_t* last = chain + r.chain_end;
+                antecedent = mu[*k];
+                while (++k != last) antecedent = mu[*k] > antecedent ? mu[*k] : antecedent;
             } else {
                 antecedent = strength(r, mu, ws.stack.data(), any_nan);
             }
@@ -406,16 +411,16 @@ private:
                  std::to_string(output_count()));
     }
 
-    /// A rule's antecedent: `chain` (the propositions p0 op p1 op p2 ..., as the postfix program
-    /// p0 p1 op p2 op ..., each possibly negated: an index into mu of the workspace, which holds
-    /// 1 - mu after the plain degrees) evaluated as the same left fold; otherwise the program.
-    enum class form : unsigned char { chain_and, chain_or, program };
+    /// A rule's antecedent: its postfix program and, when it is the minimum (maximum) of its
+    /// propositions under the book's operators (flatten), their indices into the workspace's mu
+    /// (which holds 1 - mu after the plain degrees, for negated ones).
+    enum class form : unsigned char { program, minimum_of, maximum_of };
     struct flat_node {
         rule_spec::op kind;
         std::size_t index;
     };
     struct flat_rule {
-        std::size_t begin = 0, end = 0, consequents_begin = 0, consequents_end = 0;
+        std::size_t begin = 0, end = 0, chain_begin = 0, chain_end = 0, consequents_begin = 0, consequents_end = 0;
         double weight = 1;
         t_norm conjunction = t_norm::minimum;
         s_norm disjunction = s_norm::maximum;
@@ -425,46 +430,36 @@ private:
 
     void flatten(const rule_spec& r, flat_rule& fr) {
         const std::size_t terms = input_functions_.size();
-        // p [not] (p [not] op)* with one op kind throughout.
+        fr.begin = program_.size();
+        for (const auto& node : r.antecedent)
+            program_.push_back({node.kind, node.kind == rule_spec::op::proposition ? input_offsets_[node.variable] + node.term : 0});
+        fr.end = program_.size();
+        // An antecedent whose operators are all `and` (or all `or`) over propositions, each
+        // possibly negated, in any grouping: with min (max) and no NaN operand its degree is the
+        // minimum (maximum) of the propositions' degrees, exactly, whatever the grouping.
         std::vector<std::size_t> chain;
-        bool is_chain = true, has_op = false;
-        rule_spec::op op = rule_spec::op::conjunction;
-        for (std::size_t k = 0; k < r.antecedent.size() && is_chain; ++k) {
+        bool conjunctions = false, disjunctions = false, other = false;
+        for (std::size_t k = 0; k < r.antecedent.size(); ++k) {
             const auto& node = r.antecedent[k];
             if (node.kind == rule_spec::op::proposition) {
                 const bool negated = k + 1 < r.antecedent.size() && r.antecedent[k + 1].kind == rule_spec::op::negate;
                 chain.push_back(input_offsets_[node.variable] + node.term + (negated ? terms : 0));
                 if (negated) ++k;
-                // After the first proposition each must be followed by the operator.
-                if (chain.size() > 1) {
-                    if (k + 1 >= r.antecedent.size()) {
-                        is_chain = false;
-                        break;
-                    }
-                    const auto next = r.antecedent[++k].kind;
-                    if (next != rule_spec::op::conjunction && next != rule_spec::op::disjunction) is_chain = false;
-                    else if (has_op && next != op) is_chain = false;
-                    op = next;
-                    has_op = true;
-                }
+            } else if (node.kind == rule_spec::op::conjunction) {
+                conjunctions = true;
+            } else if (node.kind == rule_spec::op::disjunction) {
+                disjunctions = true;
             } else {
-                is_chain = false;
+                other = true;  // a negated compound expression
             }
         }
-        if (is_chain && !chain.empty()) {
-            for (std::size_t k = 0; k < chain.size(); ++k)
-                if (chain[k] >= terms) negations_ = true;
-            fr.shape = op == rule_spec::op::disjunction ? form::chain_or : form::chain_and;
-            fr.begin = chain_.size();
-            chain_.insert(chain_.end(), chain.begin(), chain.end());
-            fr.end = chain_.size();
-            return;
-        }
-        fr.shape = form::program;
-        fr.begin = program_.size();
-        for (const auto& node : r.antecedent)
-            program_.push_back({node.kind, node.kind == rule_spec::op::proposition ? input_offsets_[node.variable] + node.term : 0});
-        fr.end = program_.size();
+        if (other || (conjunctions && disjunctions) || chain.empty()) return;
+        fr.shape = disjunctions ? form::maximum_of : form::minimum_of;
+        fr.chain_begin = chain_.size();
+        chain_.insert(chain_.end(), chain.begin(), chain.end());
+        fr.chain_end = chain_.size();
+        for (std::size_t index : chain)
+            if (index >= terms) negations_ = true;
     }
 
     /// The antecedent's degree of rule `r`; the operators are inlined for the book's min / max.
@@ -483,20 +478,6 @@ private:
     template <class Conjunction, class Disjunction>
     double run(const flat_rule& r, const double* mu, double* stack, Conjunction conjunction,
                Disjunction disjunction) const {
-        if (r.shape == form::chain_and) {
-            const std::size_t* k = chain_.data() + r.begin;
-            const std::size_t* last = chain_.data() + r.end;
-            double d = mu[*k];
-            while (++k != last) d = conjunction(d, mu[*k]);
-            return d;
-        }
-        if (r.shape == form::chain_or) {
-            const std::size_t* k = chain_.data() + r.begin;
-            const std::size_t* last = chain_.data() + r.end;
-            double d = mu[*k];
-            while (++k != last) d = disjunction(d, mu[*k]);
-            return d;
-        }
         // The postfix program on a stack.
         std::size_t top = 0;
         for (std::size_t k = r.begin; k < r.end; ++k) {
