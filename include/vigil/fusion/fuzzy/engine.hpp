@@ -175,7 +175,8 @@ private:
 };
 
 /// A validated engine ready for fast repeated evaluation: rule programs flattened to membership
-/// indices (a rule that is a chain of `and`s or of `or`s, the common form, to a list of indices),
+/// indices (a rule whose operators are all `and`, or all `or`, the common form, also to the list
+/// of its propositions, whose minimum or maximum it is under the book's operators),
 /// operators resolved per output, and every output term sampled once on its defuzzifier's grid.
 /// Build it once from an engine (e.g. from parse_fll); evaluate() is const and thread-safe with
 /// one workspace per thread. set_defuzzifier() changes an output's defuzzifier and resolution
