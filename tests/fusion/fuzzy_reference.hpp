@@ -2,7 +2,8 @@
 // computed by fuzzylite 6 from its FLL export (to_fll(to_engine(...))), printed to 17 digits.
 // tests/fusion/fuzzy_vs_fuzzylite.cpp checks fuzzylite and vigil's engines against them to 1e-12,
 // so they stay fuzzylite's; tests/noexcept/fusion.cpp, which cannot link fuzzylite, compares with
-// them. (vigil's block centroid sums in another order: it differs from these by ~1e-15.)
+// them. (vigil's centroid sums in fuzzylite's order: in a build without fused multiply-adds its
+// values equal these bit for bit; the checks allow 1e-12.)
 #pragma once
 
 #include <array>
