@@ -121,24 +121,37 @@ TEST_CASE("sgm: equals the naive recurrence for every path set and smoothness mo
 }
 
 TEST_CASE("sgm: SIMD and scalar kernels give identical maps") {
-    for (const int count : {5, 8, 16, 23, 40}) {
-        const cost_volume v = random_volume(37, 11, {0, count}, static_cast<unsigned>(count), 200);
-        for (const auto model : {smoothness_model::sgm, smoothness_model::potts}) {
-            sgm_options o;
-            o.smooth = {model, 9, 150};
-            o.uniqueness_ratio = 5;
-            sgm_workspace wa, wb;
-            const image<float> a = detail::semi_global_matching_impl<true>(v, o, wa);
-            const image<float> b = detail::semi_global_matching_impl<false>(v, o, wb);
-            // A reused workspace (holding the previous call's sums) gives the same map again.
-            const image<float> c = semi_global_matching(v, o, wa);
-            for (int y = 0; y < 11; ++y)
-                for (int x = 0; x < 37; ++x) {
-                    REQUIRE(same(a(x, y), b(x, y)));
-                    REQUIRE(same(a(x, y), c(x, y)));
+    // The portable kernel is the one checked against the naive recurrence above; the SSE2 and
+    // AVX2 kernels (where compiled in and run by this CPU) must give the same map, bit for bit.
+    std::vector<detail::sgm_kernel> kernels;
+    if (detail::stereo_simd) kernels.push_back(detail::sgm_kernel::sse2);
+    if (detail::stereo_simd && detail::cpu_has_avx2()) kernels.push_back(detail::sgm_kernel::avx2);
+    for (const int count : {5, 8, 16, 23, 40})
+        for (const auto model : {smoothness_model::sgm, smoothness_model::potts, smoothness_model::truncated_linear})
+            for (const int paths : {0, 1, 2, 4, 8}) {
+                const cost_volume v = random_volume(37, 11, {0, count}, static_cast<unsigned>(count), 200);
+                sgm_options o;
+                o.paths = paths;
+                o.smooth = {model, 9, 150};
+                o.uniqueness_ratio = 5;
+                sgm_workspace wa;
+                image<float> a(37, 11);
+                detail::semi_global_matching_impl(v, o, wa, a.view(), detail::sgm_kernel::portable);
+                for (const auto kernel : kernels) {
+                    sgm_workspace wb;
+                    image<float> b(37, 11), c(37, 11);
+                    detail::semi_global_matching_impl(v, o, wb, b.view(), kernel);
+                    // A reused workspace (holding the previous call's buffers) gives the same map again.
+                    detail::semi_global_matching_impl(v, o, wa, c.view(), kernel);
+                    for (int y = 0; y < 11; ++y)
+                        for (int x = 0; x < 37; ++x) {
+                            INFO("kernel " << int(kernel) << " count " << count << " model " << int(model) << " paths "
+                                           << paths << " at (" << x << ", " << y << ")");
+                            REQUIRE(same(a(x, y), b(x, y)));
+                            REQUIRE(same(a(x, y), c(x, y)));
+                        }
                 }
-        }
-    }
+            }
 }
 
 TEST_CASE("sgm: random-dot stereogram with constant disparity is recovered exactly") {

@@ -69,104 +69,112 @@ struct sgm_options {
     int uniqueness_ratio = 0;
 };
 
-/// Memory of semi_global_matching kept between calls by the caller (the 16-bit path-cost sums,
-/// 2 bytes per cost-volume entry): matching frame after frame then allocates nothing. A
-/// workspace is used by one call at a time; results never depend on it.
+namespace detail {
+/// The buffers of one semi_global_matching call (see sgm_workspace); they only grow.
+struct sgm_buffers {
+    large_buffer<std::uint16_t> sums, totals;
+    large_buffer<std::int16_t> paths;
+    std::vector<int> minima, best, right_disparity;
+    std::vector<unsigned> right_cost;
+};
+template <class T>
+T* grown(large_buffer<T>& buffer, std::size_t count) {
+    if (buffer.size() < count) buffer = large_buffer<T>(count);
+    return buffer.get();
+}
+}  // namespace detail
+
+/// Memory of semi_global_matching kept between calls by the caller: the 16-bit path-cost sums
+/// of the first pass (2 bytes per cost-volume entry), the path costs of the previous row for each
+/// direction, one row of summed costs and the selection's row buffers. Buffers only grow, so
+/// matching frame after frame of one size allocates nothing after the first frame. A workspace is
+/// used by one call at a time; results never depend on it.
 class sgm_workspace {
 public:
-    /// The sums buffer, grown to at least `count` entries.
-    [[nodiscard]] std::uint16_t* sums(std::size_t count) {
-        if (sums_.size() < count) sums_ = detail::large_buffer<std::uint16_t>(count);
-        return sums_.get();
-    }
+    /// Internal: the buffers, for the matching kernels.
+    [[nodiscard]] detail::sgm_buffers& buffers() noexcept { return buffers_; }
 
 private:
-    detail::large_buffer<std::uint16_t> sums_;
+    detail::sgm_buffers buffers_;
 };
 
 namespace detail {
 
 inline constexpr std::int16_t sgm_sentinel = 0x3fff;  // above every path cost (<= 255 + max penalty)
 
-/// Path costs of one pixel: `padded` values with 8 guard values on each side, all sentinel.
-struct sgm_layout {
-    int count;
-    int padded;
-    [[nodiscard]] int stride() const noexcept { return padded + 16; }
-    static constexpr int offset = 8;
+/// One direction r at one pixel p: its path costs L_r(p - r, .) at the previous pixel of the
+/// path, min_k L_r(p - r, k), and where L_r(p, .) goes.
+struct sgm_path {
+    const std::int16_t* previous;
+    int previous_minimum;
+    std::int16_t* current;
 };
 
-/// One step of Hirschmueller's recurrence for the sgm / potts models:
-/// out[i] = C[i] + min(prev[i], prev[i-1] + p1, prev[i+1] + p1, minprev + p2) - minprev,
-/// sum[i] (+)= out[i]; returns min_i out[i]. prev[-1] and prev[count] must be sentinels.
-template <bool Simd, bool Accumulate>
-inline int sgm_step(const std::uint8_t* c, const std::int16_t* prev, int minprev, std::int16_t* out,
-                    std::uint16_t* sum, int count, int p1, int p2) {
-#if VIGIL_SIMD_X86
-    if constexpr (Simd) {
-        const __m128i zero = _mm_setzero_si128();
-        const __m128i vp1 = _mm_set1_epi16(static_cast<short>(p1));
-        const __m128i vjump = _mm_set1_epi16(static_cast<short>(minprev + p2));
-        const __m128i vminprev = _mm_set1_epi16(static_cast<short>(minprev));
-        __m128i vmin = _mm_set1_epi16(0x7fff);
-        const auto block = [&](int i) {
-            const __m128i cc = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(c + i)), zero);
-            const __m128i p = _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + i));
-            const __m128i pm = _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + i - 1));
-            const __m128i pp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + i + 1));
-            const __m128i t = _mm_min_epi16(_mm_min_epi16(p, _mm_adds_epi16(_mm_min_epi16(pm, pp), vp1)), vjump);
-            return _mm_sub_epi16(_mm_add_epi16(cc, t), vminprev);
-        };
-        const auto store = [&](int i, __m128i l) {
-            _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), l);
-            __m128i* s = reinterpret_cast<__m128i*>(sum + i);
-            if constexpr (Accumulate)
-                _mm_storeu_si128(s, _mm_adds_epu16(_mm_loadu_si128(s), l));
-            else
-                _mm_storeu_si128(s, l);
-            vmin = _mm_min_epi16(vmin, l);
-        };
-        const int full = count & ~7;
-        for (int i = 0; i < full; i += 8) store(i, block(i));
-        if (full < count) {  // lanes at and beyond `count` stay sentinels
-            const __m128i lane = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
-            const __m128i beyond = _mm_cmpgt_epi16(lane, _mm_set1_epi16(static_cast<short>(count - full - 1)));
-            const __m128i l = block(full);
-            store(full, _mm_or_si128(_mm_and_si128(beyond, _mm_set1_epi16(sgm_sentinel)), _mm_andnot_si128(beyond, l)));
-        }
-        vmin = _mm_min_epi16(vmin, _mm_srli_si128(vmin, 8));
-        vmin = _mm_min_epi16(vmin, _mm_srli_si128(vmin, 4));
-        vmin = _mm_min_epi16(vmin, _mm_srli_si128(vmin, 2));
-        return static_cast<std::int16_t>(_mm_cvtsi128_si32(vmin) & 0xffff);
+/// What happens to the new path costs of a pixel: `store`: their sum goes to `sum_out` (the
+/// first pass, into the sum volume); `total`: sum_in + their sum goes to sum_out (the second
+/// pass, into the row of totals); `alone`: their sum (or the data cost when there are no paths)
+/// goes to sum_out (a single pass).
+enum class sgm_sums { store, total, alone };
+
+/// Disparities [i, i + V::lanes) of sgm_pixel; `Tail`: lanes at and beyond `count` are
+/// padding, set to the sentinel so that they never win a minimum.
+template <class V, int Directions, sgm_sums Mode, bool Tail>
+[[gnu::always_inline]] inline void sgm_block(int i, const std::uint8_t* c, const sgm_path* paths, const V* jump,
+                                             const V* base, V* low, V p1, const std::uint16_t* sum_in,
+                                             std::uint16_t* sum_out, int count) {
+    const V cost = V::costs(c + i);
+    V sum = V::splat(0);
+    if constexpr (Mode == sgm_sums::total) sum = V::load_sum(sum_in + i);
+    if constexpr (Directions == 0) sum = cost;
+    for (int k = 0; k < Directions; ++k) {
+        const std::int16_t* prev = paths[k].previous + i;
+        const V t = V::min(V::min(V::load(prev), V::add(V::min(V::load(prev - 1), V::load(prev + 1)), p1)), jump[k]);
+        V l = V::sub(V::add(cost, t), base[k]);
+        if constexpr (Tail) l = V::tail(l, count - i, sgm_sentinel);
+        V::store(paths[k].current + i, l);
+        low[k] = V::min(low[k], l);
+        sum = V::add(sum, l);
     }
-#endif
-    int best = std::numeric_limits<int>::max();
-    for (int i = 0; i < count; ++i) {
-        const int t = std::min({static_cast<int>(prev[i]), std::min<int>(prev[i - 1], prev[i + 1]) + p1, minprev + p2});
-        const int l = c[i] + t - minprev;
-        out[i] = static_cast<std::int16_t>(l);
-        sum[i] = static_cast<std::uint16_t>(Accumulate ? std::min(65535, sum[i] + l) : l);
-        best = std::min(best, l);
-    }
-    return best;
+    V::store_sum(sum_out + i, sum);
 }
 
-/// The same step for the truncated linear model min(p1 |d - d'|, p2): the inner minimum over all
-/// previous disparities by a forward and a backward distance-transform sweep (scalar).
-inline int sgm_step_truncated_linear(const std::uint8_t* c, const std::int16_t* prev, int minprev, std::int16_t* out,
-                                     std::uint16_t* sum, int count, bool accumulate, int slope, int truncation,
-                                     int* scratch) {
-    for (int i = 0; i < count; ++i) scratch[i] = prev[i];
-    for (int i = 1; i < count; ++i) scratch[i] = std::min(scratch[i], scratch[i - 1] + slope);
-    for (int i = count - 2; i >= 0; --i) scratch[i] = std::min(scratch[i], scratch[i + 1] + slope);
-    int best = std::numeric_limits<int>::max();
-    for (int i = 0; i < count; ++i) {
-        const int l = c[i] + std::min(scratch[i], minprev + truncation) - minprev;
-        out[i] = static_cast<std::int16_t>(l);
-        sum[i] = static_cast<std::uint16_t>(accumulate ? std::min(65535, sum[i] + l) : l);
-        best = std::min(best, l);
+/// Hirschmueller's recurrence (Sect. 3.7; Hirschmueller 2008, Eq. 13) at one pixel p for each
+/// of `Directions` directions r, all disparities d of the pixel at once:
+///   L_r(p, d) = C(p, d) + min(L_r(p - r, d), L_r(p - r, d +- 1) + p1, min_k L_r(p - r, k) + p2)
+///               - min_k L_r(p - r, k),
+/// with their sum over the directions handled as `Mode` says; minima[k] = min_d L_r(p, d).
+/// previous[-1] and previous[count] (and the padding) must hold the sentinel.
+template <class V, int Directions, sgm_sums Mode>
+[[gnu::always_inline]] inline void sgm_pixel(const std::uint8_t* c, const sgm_path* paths, int* minima,
+                                             const std::uint16_t* sum_in, std::uint16_t* sum_out, int count, int p1,
+                                             int p2) {
+    constexpr int n = Directions > 0 ? Directions : 1;
+    V jump[n], base[n], low[n];
+    for (int k = 0; k < Directions; ++k) {
+        jump[k] = V::splat(paths[k].previous_minimum + p2);
+        base[k] = V::splat(paths[k].previous_minimum);
+        low[k] = V::splat(0x7fff);
     }
-    return best;
+    const V vp1 = V::splat(p1);
+    const int full = count / V::lanes * V::lanes;
+    for (int i = 0; i < full; i += V::lanes)
+        sgm_block<V, Directions, Mode, false>(i, c, paths, jump, base, low, vp1, sum_in, sum_out, count);
+    if (full < count) sgm_block<V, Directions, Mode, true>(full, c, paths, jump, base, low, vp1, sum_in, sum_out, count);
+    for (int k = 0; k < Directions; ++k) minima[k] = V::minimum(low[k]);
+}
+
+/// The truncated linear model min(p1 |d - d'|, p2): min_k (L(k) + p1 |d - k|) by a forward and
+/// a backward distance-transform sweep into `out` (scalar). With it in place of L_r(p - r, .),
+/// sgm_pixel's min over d and d +- 1 is this minimum (it is p1-Lipschitz) and the jump term
+/// truncates at p2, so the same kernel runs every model.
+inline void sgm_distance_transform(const std::int16_t* previous, std::int16_t* out, int count, int slope) {
+    int running = previous[0];
+    out[0] = static_cast<std::int16_t>(running);
+    for (int i = 1; i < count; ++i) {
+        running = std::min<int>(previous[i], running + slope);
+        out[i] = static_cast<std::int16_t>(running);
+    }
+    for (int i = count - 2; i >= 0; --i) out[i] = static_cast<std::int16_t>(std::min<int>(out[i], out[i + 1] + slope));
 }
 
 /// First index of the smallest of s[0 .. count).
@@ -264,139 +272,200 @@ void sgm_select_row(const std::uint16_t* row_sums, int width, const cost_volume&
         }
 }
 
-template <bool Simd>
-image<float> semi_global_matching_impl(const cost_volume& costs, const sgm_options& o, sgm_workspace& workspace) {
-    require_sgm_options(costs, o);
-    const int w = costs.width(), h = costs.height(), count = costs.range().count, padded = costs.padded_count();
-    const sgm_layout layout{count, padded};
-    const std::size_t stride = static_cast<std::size_t>(layout.stride());
-    const bool linear = o.smooth.model == smoothness_model::truncated_linear;
-    const int p1 = o.smooth.model == smoothness_model::potts ? o.smooth.p2 : o.smooth.p1, p2 = o.smooth.p2;
+/// The two passes of semi-global matching over a cost volume with lane type V (Sect. 3.7):
+/// pass 1 runs top to bottom, each row left to right, along the directions left-to-right,
+/// top, top-left and top-right, and stores the sum of their path costs per pixel and disparity;
+/// pass 2 runs bottom to top, right to left, along the four opposite directions, adds their path
+/// costs to the stored sums and selects each row's disparities from the totals. All directions of
+/// a pass are computed together at each pixel, so its costs are loaded and its sums stored once.
+/// With 0 or 1 paths there is one pass and no sum volume.
+template <class V>
+struct sgm_run {
+    const cost_volume& costs;
+    const sgm_options& o;
+    sgm_buffers& b;
+    image_view<float> out;
+    int w, h, count, padded, stride, p1, p2;
+    bool linear;
+    // Path-cost slots: 16 sentinel guards, then `padded` values; a slot's guards are the
+    // previous slot's element [padded]. Row buffers [direction][parity] of w slots (+ a guard
+    // slot), the horizontal direction's two slots, the start-of-path zeros, the distance
+    // transforms of the truncated linear model.
+    std::int16_t* rows[3][2];
+    std::int16_t *horizontal, *zero, *scratch;
+    int* row_minima[3][2];
+    int horizontal_minimum[2];
 
-    // Summed path costs S(p, d) of the first pass, all pixels (16 bits each).
-    const std::size_t volume_size = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * padded;
-    std::uint16_t* const sums = workspace.sums(volume_size);
-    const auto sum_at = [&](int x, int y) {
-        return sums + (static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * padded;
-    };
+    static constexpr int guard = 16;
 
-    // Path-cost buffers: values at offset 8 of each pixel's block; guards and padding sentinel.
-    const auto make_buffer = [&](int pixels) {
-        return std::vector<std::int16_t>(static_cast<std::size_t>(pixels) * stride, sgm_sentinel);
-    };
-    std::vector<std::int16_t> zero = make_buffer(1);
-    std::fill_n(zero.begin() + sgm_layout::offset, count, std::int16_t{0});
-    const std::int16_t* zero_costs = zero.data() + sgm_layout::offset;
-    const auto at = [&](std::vector<std::int16_t>& buffer, int x) { return buffer.data() + x * stride + sgm_layout::offset; };
-
-    struct direction {
-        int dx;  // previous pixel is (x - dx, y - dy), dy = +-1 for the row buffers
-        std::vector<std::int16_t> previous, current;
-        std::vector<int> previous_min, current_min;
-    };
-    std::vector<int> scratch(static_cast<std::size_t>(padded));
-    const auto step = [&](const std::uint8_t* c, const std::int16_t* prev, int minprev, std::int16_t* out,
-                          std::uint16_t* sum, bool accumulate) {
-        if (linear) return sgm_step_truncated_linear(c, prev, minprev, out, sum, count, accumulate, p1, p2, scratch.data());
-        return accumulate ? sgm_step<Simd, true>(c, prev, minprev, out, sum, count, p1, p2)
-                          : sgm_step<Simd, false>(c, prev, minprev, out, sum, count, p1, p2);
-    };
-    const auto make_direction = [&](int dx) {
-        return direction{dx, make_buffer(w), make_buffer(w), std::vector<int>(static_cast<std::size_t>(w)),
-                         std::vector<int>(static_cast<std::size_t>(w))};
-    };
-    std::vector<std::int16_t> horizontal = make_buffer(2);
-    int horizontal_min[2] = {0, 0};
-
-    // Row directions of a pass: straight (dx = 0) for 4 paths, and the two diagonals for 8.
-    const auto row_directions = [&]() {
-        std::vector<direction> dirs;
-        if (o.paths >= 4) dirs.push_back(make_direction(0));
-        if (o.paths >= 8) {
-            dirs.push_back(make_direction(1));
-            dirs.push_back(make_direction(-1));
-        }
-        return dirs;
-    };
-
-    // Pass 1, top to bottom: left-to-right, top, top-left, top-right.
-    {
-        std::vector<direction> dirs = row_directions();
-        for (int y = 0; y < h; ++y) {
-            for (int x = 0; x < w; ++x) {
-                const std::uint8_t* c = costs.costs(x, y);
-                std::uint16_t* s = sum_at(x, y);
-                bool accumulate = false;
-                if (o.paths == 0) {
-                    for (int i = 0; i < count; ++i) s[i] = c[i];
-                    continue;
-                }
-                {
-                    const bool has = x > 0;
-                    const std::int16_t* prev = has ? at(horizontal, (x - 1) & 1) : zero_costs;
-                    horizontal_min[x & 1] = step(c, prev, has ? horizontal_min[(x - 1) & 1] : 0, at(horizontal, x & 1), s, false);
-                    accumulate = true;
-                }
-                for (direction& dir : dirs) {
-                    const int px = x - dir.dx;
-                    const bool has = y > 0 && px >= 0 && px < w;
-                    const std::int16_t* prev = has ? at(dir.previous, px) : zero_costs;
-                    dir.current_min[static_cast<std::size_t>(x)] =
-                        step(c, prev, has ? dir.previous_min[static_cast<std::size_t>(px)] : 0, at(dir.current, x), s, accumulate);
-                }
+    sgm_run(const cost_volume& c, const sgm_options& options, sgm_buffers& buffers, image_view<float> output)
+        : costs(c), o(options), b(buffers), out(output), w(c.width()), h(c.height()), count(c.range().count),
+          padded(c.padded_count()), stride(c.padded_count() + guard),
+          p1(options.smooth.model == smoothness_model::potts ? options.smooth.p2 : options.smooth.p1),
+          p2(options.smooth.p2), linear(options.smooth.model == smoothness_model::truncated_linear) {
+        const std::size_t row_slots = static_cast<std::size_t>(w) + 1;
+        const std::size_t slots = 6 * row_slots + 3 + 2 + 5;
+        std::int16_t* p = grown(b.paths, slots * static_cast<std::size_t>(stride) + guard);
+        std::fill_n(p, slots * static_cast<std::size_t>(stride) + guard, sgm_sentinel);
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 2; ++j) {
+                rows[k][j] = p + guard;
+                p += row_slots * static_cast<std::size_t>(stride);
             }
-            for (direction& dir : dirs) {
-                std::swap(dir.previous, dir.current);
-                std::swap(dir.previous_min, dir.current_min);
+        horizontal = p + guard;
+        p += 3 * static_cast<std::size_t>(stride);
+        zero = p + guard;
+        std::fill_n(zero, count, std::int16_t{0});
+        p += 2 * static_cast<std::size_t>(stride);
+        scratch = p + guard;
+        b.minima.assign(6 * static_cast<std::size_t>(w), 0);
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 2; ++j) row_minima[k][j] = b.minima.data() + static_cast<std::size_t>(2 * k + j) * w;
+        b.best.resize(static_cast<std::size_t>(w));
+        b.right_disparity.resize(static_cast<std::size_t>(w));
+        b.right_cost.resize(static_cast<std::size_t>(w));
+    }
+
+    [[nodiscard]] std::int16_t* slot(std::int16_t* base, int x) const noexcept {
+        return base + static_cast<std::ptrdiff_t>(x) * stride;
+    }
+
+    /// One row of one pass with `Directions` directions: 0 = none, 1 = horizontal, 2 = + vertical,
+    /// 4 = + both diagonals. `forward`: left to right, the previous row above.
+    template <int Directions, sgm_sums Mode>
+    [[gnu::always_inline]] void row(int y, bool forward, bool first_row, std::uint16_t* sums) {
+        constexpr int n = Directions > 0 ? Directions : 1;
+        constexpr int offsets[3] = {0, -1, 1};  // columns of the previous row: vertical, diagonals
+        const int parity = y & 1;
+        for (int step = 0; step < w; ++step) {
+            const int x = forward ? step : w - 1 - step;
+            sgm_path paths[n];
+            if constexpr (Directions >= 1) {
+                const bool has = step > 0;
+                paths[0] = {has ? slot(horizontal, (step - 1) & 1) : zero, has ? horizontal_minimum[(step - 1) & 1] : 0,
+                            slot(horizontal, step & 1)};
             }
+            for (int k = 1; k < Directions; ++k) {
+                const int px = x + offsets[k - 1];
+                const bool has = !first_row && px >= 0 && px < w;
+                paths[k] = {has ? slot(rows[k - 1][parity ^ 1], px) : zero,
+                            has ? row_minima[k - 1][parity ^ 1][px] : 0, slot(rows[k - 1][parity], x)};
+            }
+            if (linear)
+                for (int k = 0; k < Directions; ++k) {
+                    sgm_distance_transform(paths[k].previous, slot(scratch, k), count, o.smooth.p1);
+                    paths[k].previous = slot(scratch, k);
+                }
+            int minima[n];
+            const std::size_t at = (static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * padded;
+            std::uint16_t* row_total = b.totals.get() + static_cast<std::size_t>(x) * padded;
+            if constexpr (Mode == sgm_sums::store)
+                sgm_pixel<V, Directions, Mode>(costs.costs(x, y), paths, minima, nullptr, sums + at, count, p1, p2);
+            else if constexpr (Mode == sgm_sums::total)
+                sgm_pixel<V, Directions, Mode>(costs.costs(x, y), paths, minima, sums + at, row_total, count, p1, p2);
+            else
+                sgm_pixel<V, Directions, Mode>(costs.costs(x, y), paths, minima, nullptr, row_total, count, p1, p2);
+            if constexpr (Directions >= 1) horizontal_minimum[step & 1] = minima[0];
+            for (int k = 1; k < Directions; ++k) row_minima[k - 1][parity][x] = minima[k];
         }
     }
 
-    // Pass 2, bottom to top: right-to-left, bottom, bottom-right, bottom-left; then selection.
-    image<float> disparity(w, h);
-    std::vector<int> best(static_cast<std::size_t>(w)), right_disparity(static_cast<std::size_t>(w));
-    std::vector<unsigned> right_cost(static_cast<std::size_t>(w));
-    {
-        std::vector<direction> dirs = row_directions();
+    template <sgm_sums Mode>
+    [[gnu::always_inline]] void row_of(int directions, int y, bool forward, bool first_row, std::uint16_t* sums) {
+        switch (directions) {
+            case 0: row<0, sgm_sums::alone>(y, forward, first_row, sums); break;
+            case 1: row<1, Mode>(y, forward, first_row, sums); break;
+            case 2: row<2, Mode>(y, forward, first_row, sums); break;
+            default: row<4, Mode>(y, forward, first_row, sums); break;
+        }
+    }
+
+    [[gnu::always_inline]] void run() {
+        const int directions = o.paths == 0 ? 0 : o.paths <= 2 ? 1 : o.paths == 4 ? 2 : 4;
+        grown(b.totals, static_cast<std::size_t>(w) * padded);
+        const auto select = [this](int y) {
+            sgm_select_row<V::lanes != 1>(b.totals.get(), w, costs, o, out.row_ptr(y), b.best, b.right_disparity,
+                                          b.right_cost);
+        };
+        if (o.paths <= 1) {  // one pass, no sum volume
+            for (int y = 0; y < h; ++y) {
+                if (directions == 0) row<0, sgm_sums::alone>(y, true, y == 0, nullptr);
+                else row<1, sgm_sums::alone>(y, true, y == 0, nullptr);
+                select(y);
+            }
+            return;
+        }
+        std::uint16_t* sums = grown(b.sums, static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * padded);
+        for (int y = 0; y < h; ++y) row_of<sgm_sums::store>(directions, y, true, y == 0, sums);
         for (int y = h - 1; y >= 0; --y) {
-            if (o.paths >= 2) {
-                for (int x = w - 1; x >= 0; --x) {
-                    const std::uint8_t* c = costs.costs(x, y);
-                    std::uint16_t* s = sum_at(x, y);
-                    {
-                        const bool has = x + 1 < w;
-                        const std::int16_t* prev = has ? at(horizontal, (x + 1) & 1) : zero_costs;
-                        horizontal_min[x & 1] =
-                            step(c, prev, has ? horizontal_min[(x + 1) & 1] : 0, at(horizontal, x & 1), s, true);
-                    }
-                    for (direction& dir : dirs) {
-                        const int px = x + dir.dx;
-                        const bool has = y + 1 < h && px >= 0 && px < w;
-                        const std::int16_t* prev = has ? at(dir.previous, px) : zero_costs;
-                        dir.current_min[static_cast<std::size_t>(x)] =
-                            step(c, prev, has ? dir.previous_min[static_cast<std::size_t>(px)] : 0, at(dir.current, x), s, true);
-                    }
-                }
-                for (direction& dir : dirs) {
-                    std::swap(dir.previous, dir.current);
-                    std::swap(dir.previous_min, dir.current_min);
-                }
-            }
-            sgm_select_row<Simd>(sum_at(0, y), w, costs, o, disparity.view().row_ptr(y), best, right_disparity, right_cost);
+            row_of<sgm_sums::total>(directions, y, false, y == h - 1, sums);
+            select(y);
         }
     }
-    return disparity;
+};
+
+/// The kernels: plain C++, SSE2, AVX2.
+enum class sgm_kernel { portable, sse2, avx2 };
+
+inline void sgm_portable(const cost_volume& c, const sgm_options& o, sgm_buffers& b, image_view<float> out) {
+    sgm_run<sgm_lanes1>(c, o, b, out).run();
+}
+#if VIGIL_SIMD_X86
+inline void sgm_sse2(const cost_volume& c, const sgm_options& o, sgm_buffers& b, image_view<float> out) {
+    sgm_run<sgm_lanes8>(c, o, b, out).run();
+}
+[[VIGIL_TARGET_AVX2]] inline void sgm_avx2(const cost_volume& c, const sgm_options& o, sgm_buffers& b,
+                                           image_view<float> out) {
+    sgm_run<sgm_lanes16>(c, o, b, out).run();
+}
+#endif
+
+/// The fastest kernel this CPU runs.
+[[nodiscard]] inline sgm_kernel best_sgm_kernel() noexcept {
+    if (cpu_has_avx2()) return sgm_kernel::avx2;
+    return VIGIL_SIMD_X86 ? sgm_kernel::sse2 : sgm_kernel::portable;
+}
+
+inline void semi_global_matching_impl(const cost_volume& costs, const sgm_options& o, sgm_workspace& workspace,
+                                      image_view<float> out, sgm_kernel kernel) {
+    require_sgm_options(costs, o);
+    if (out.width() != costs.width() || out.height() != costs.height())
+        fail("semi_global_matching: output is " + std::to_string(out.width()) + "x" + std::to_string(out.height()) +
+             " but the cost volume is " + std::to_string(costs.width()) + "x" + std::to_string(costs.height()));
+    switch (kernel) {
+#if VIGIL_SIMD_X86
+        case sgm_kernel::avx2:
+            if (!cpu_has_avx2()) fail("semi_global_matching: the AVX2 kernel was requested but this CPU has no AVX2");
+            sgm_avx2(costs, o, workspace.buffers(), out);
+            return;
+        case sgm_kernel::sse2: sgm_sse2(costs, o, workspace.buffers(), out); return;
+#else
+        case sgm_kernel::avx2:
+        case sgm_kernel::sse2: fail("semi_global_matching: SIMD kernels are not compiled in (VIGIL_NO_SIMD or not x86)");
+#endif
+        case sgm_kernel::portable: sgm_portable(costs, o, workspace.buffers(), out); return;
+    }
 }
 
 }  // namespace detail
 
-/// Semi-global matching on a cost volume (left image as base): the disparity map, float, with
-/// invalid_disparity where the left-right check or the uniqueness test failed or x - d < 0.
-/// Throws vigil::error for an empty volume, paths not in {0, 1, 2, 4, 8}, or penalties outside
-/// [0, max_sgm_penalty]. Memory: 2 bytes per volume entry for the summed costs.
+/// Semi-global matching on a cost volume (left image as base) into `out` (the volume's size):
+/// the disparity map, with invalid_disparity where the left-right check or the uniqueness test
+/// failed or x - d < 0. Throws vigil::error for an empty volume, paths not in {0, 1, 2, 4, 8},
+/// penalties outside [0, max_sgm_penalty] or an output of another size. Memory (in `workspace`,
+/// kept for the next call): 2 bytes per volume entry for the summed costs of the first pass, and
+/// the previous row's path costs of each direction. Runs the AVX2 kernel where the CPU has AVX2,
+/// else SSE2 (x86-64) or plain C++; all give the same map.
+inline void semi_global_matching(const cost_volume& costs, const sgm_options& options, sgm_workspace& workspace,
+                                 image_view<float> out) {
+    detail::semi_global_matching_impl(costs, options, workspace, out, detail::best_sgm_kernel());
+}
 [[nodiscard]] inline image<float> semi_global_matching(const cost_volume& costs, const sgm_options& options,
                                                        sgm_workspace& workspace) {
-    return detail::semi_global_matching_impl<detail::stereo_simd>(costs, options, workspace);
+    detail::require_sgm_options(costs, options);
+    image<float> disparity(costs.width(), costs.height());
+    semi_global_matching(costs, options, workspace, disparity.view());
+    return disparity;
 }
 [[nodiscard]] inline image<float> semi_global_matching(const cost_volume& costs, const sgm_options& options = {}) {
     sgm_workspace workspace;
