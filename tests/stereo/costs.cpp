@@ -146,14 +146,30 @@ TEST_CASE("census: cost volume equals the definition everywhere") {
              {census_comparison::binary, census_comparison::ternary_hamming, census_comparison::ternary_eq_3_24})
             for (const auto& [rx, ry] : {std::pair{1, 1}, std::pair{4, 3}, std::pair{4, 1}}) {
                 const census_options o{rx, ry, reference, comparison};
-                const cost_volume v = census_cost_volume(left, right, range, o);
-                CHECK(v.invalid_cost() == o.bits());
-                for (int y = 0; y < 7; ++y)
-                    for (int x = 0; x < 40; ++x)
-                        for (int d = range.min_disparity; d <= range.max_disparity(); ++d) {
-                            const int expected = x - d < 0 ? o.bits() : brute_census(left, x, right, x - d, y, o);
-                            REQUIRE(v.at(x, y, d) == expected);
+                std::vector<cost_volume> volumes;
+                volumes.push_back(census_cost_volume(left, right, range, o));  // the kernel this CPU runs
+                std::vector<detail::census_kernel> kernels{detail::census_kernel::portable};
+                if (detail::stereo_simd) kernels.push_back(detail::census_kernel::sse2);
+                if (detail::stereo_simd && detail::cpu_has_avx2()) kernels.push_back(detail::census_kernel::avx2);
+                for (const auto kernel : kernels) {
+                    // Into a volume holding other values: every entry, padding included, is written.
+                    cost_volume v(40, 7, range, 77);
+                    v.reshape_for_overwrite(40, 7, range, static_cast<std::uint8_t>(o.bits()));
+                    detail::census_volume_buffers ws;
+                    detail::census_cost_volume_impl(left, right, o, v, ws, kernel);
+                    volumes.push_back(std::move(v));
+                }
+                for (const cost_volume& v : volumes) {
+                    CHECK(v.invalid_cost() == o.bits());
+                    for (int y = 0; y < 7; ++y)
+                        for (int x = 0; x < 40; ++x) {
+                            for (int d = range.min_disparity; d <= range.max_disparity(); ++d) {
+                                const int expected = x - d < 0 ? o.bits() : brute_census(left, x, right, x - d, y, o);
+                                REQUIRE(v.at(x, y, d) == expected);
+                            }
+                            for (int i = range.count; i < v.padded_count(); ++i) REQUIRE(int(v.costs(x, y)[i]) == o.bits());
                         }
+                }
             }
 }
 
@@ -170,6 +186,11 @@ TEST_CASE("census: the SIMD kernel equals the scalar one") {
         detail::census_costs<true>(la, ga, rl.data(), rg.data(), a, 67, comparison, 64);
         detail::census_costs<false>(la, ga, rl.data(), rg.data(), b, 67, comparison, 64);
         for (int i = 0; i < 67; ++i) REQUIRE(int(a[i]) == int(b[i]));
+        if (detail::stereo_simd && detail::cpu_has_avx2()) {
+            std::uint8_t c[80] = {};
+            detail::census_costs_with(detail::census_kernel::avx2, la, ga, rl.data(), rg.data(), c, 67, comparison, 64);
+            for (int i = 0; i < 67; ++i) REQUIRE(int(c[i]) == int(b[i]));
+        }
         // And the scalar one is the definition: popcount of 64-bit words by bits.
         int bits = 0;
         for (int k = 0; k < 64; ++k) bits += ((la ^ rl[0]) >> k) & 1;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -132,52 +133,76 @@ inline void census_row_sse2(const gray8* const* positions, int count, const gray
 }  // namespace detail
 
 namespace detail {
+/// The buffers of one census_rows: the border-replicated image and the per-row scratch.
+struct census_row_buffers {
+    std::vector<gray8> padded;
+    std::vector<int> reference, column;
+    std::vector<std::int16_t> reference16;
+    std::vector<const gray8*> positions;
+};
+
 /// The census transform one row at a time (so that a cost volume needs no full signature
-/// images): owns the border-replicated image and the per-row scratch.
+/// images), in buffers the caller keeps (vectors only grow: no allocation for a second image of
+/// the same size).
 class census_rows {
 public:
-    census_rows(image_view<const gray8> src, const census_options& options)
-        : options_(options), padded_(replicate_border(src, options.radius_x, options.radius_y)), width_(src.width()),
-          reference_(static_cast<std::size_t>(src.width())), column_(static_cast<std::size_t>(padded_.width())),
-          reference16_(static_cast<std::size_t>(src.width())) {}
+    census_rows(image_view<const gray8> src, const census_options& options, census_row_buffers& buffers)
+        : options_(options), b_(buffers), width_(src.width()) {
+        const int rx = options.radius_x, ry = options.radius_y;
+        const int pw = src.width() + 2 * rx, ph = src.height() + 2 * ry;
+        b_.padded.resize(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph));
+        padded_ = image_view<gray8>(b_.padded.data(), pw, ph);
+        for (int y = 0; y < ph; ++y) {  // replicated border
+            const gray8* s = src.row_ptr(std::clamp(y - ry, 0, src.height() - 1));
+            gray8* d = padded_.row_ptr(y);
+            std::fill_n(d, rx, s[0]);
+            std::copy_n(s, src.width(), d + rx);
+            std::fill_n(d + rx + src.width(), rx, s[src.width() - 1]);
+        }
+        b_.reference.resize(static_cast<std::size_t>(src.width()));
+        b_.reference16.resize(static_cast<std::size_t>(src.width()));
+        b_.column.resize(static_cast<std::size_t>(pw));
+    }
 
     /// Signatures of row y into less[0 .. width) and greater[0 .. width).
     void row(int y, std::uint64_t* less, std::uint64_t* greater) {
         const int rx = options_.radius_x, ry = options_.radius_y, w = width_;
-        const auto pv = padded_.cview();
+        const image_view<const gray8> pv = padded_;
         const int n = (2 * rx + 1) * (2 * ry + 1);
         const bool mean = options_.reference == census_reference::mean;
         const int scale = mean ? n : 1;
+        std::vector<int>& reference = b_.reference;
+        std::vector<int>& column = b_.column;
         // reference[x]: the centre value, or the window sum (n * I(q) < sum  <=>  I(q) < mean, exact).
         if (mean) {
-            std::fill(column_.begin(), column_.end(), 0);
+            std::fill(column.begin(), column.end(), 0);
             for (int j = 0; j <= 2 * ry; ++j) {
                 const gray8* r = pv.row_ptr(y + j);
-                for (int x = 0; x < pv.width(); ++x) column_[static_cast<std::size_t>(x)] += r[x];
+                for (int x = 0; x < pv.width(); ++x) column[static_cast<std::size_t>(x)] += r[x];
             }
             int sum = 0;
-            for (int i = 0; i < 2 * rx; ++i) sum += column_[static_cast<std::size_t>(i)];
+            for (int i = 0; i < 2 * rx; ++i) sum += column[static_cast<std::size_t>(i)];
             for (int x = 0; x < w; ++x) {
-                sum += column_[static_cast<std::size_t>(x + 2 * rx)];
-                reference_[static_cast<std::size_t>(x)] = sum;
-                sum -= column_[static_cast<std::size_t>(x)];
+                sum += column[static_cast<std::size_t>(x + 2 * rx)];
+                reference[static_cast<std::size_t>(x)] = sum;
+                sum -= column[static_cast<std::size_t>(x)];
             }
         } else {
             const gray8* centre = pv.row_ptr(y + ry) + rx;
-            for (int x = 0; x < w; ++x) reference_[static_cast<std::size_t>(x)] = centre[x];
+            for (int x = 0; x < w; ++x) reference[static_cast<std::size_t>(x)] = centre[x];
         }
         int start = 0;
 #if VIGIL_SIMD_X86
         if constexpr (stereo_simd) {
-            positions_.clear();
+            b_.positions.clear();
             for (int j = 0; j <= 2 * ry; ++j)
                 for (int i = 0; i <= 2 * rx; ++i)
-                    if (mean || i != rx || j != ry) positions_.push_back(pv.row_ptr(y + j) + i);
+                    if (mean || i != rx || j != ry) b_.positions.push_back(pv.row_ptr(y + j) + i);
             for (int x = 0; x < w; ++x)  // window sums <= 64 * 255 fit 16 bits
-                reference16_[static_cast<std::size_t>(x)] = static_cast<std::int16_t>(reference_[static_cast<std::size_t>(x)]);
+                b_.reference16[static_cast<std::size_t>(x)] = static_cast<std::int16_t>(reference[static_cast<std::size_t>(x)]);
             start = w / 16 * 16;
-            census_row_sse2(positions_.data(), static_cast<int>(positions_.size()), pv.row_ptr(y + ry) + rx,
-                            reference16_.data(), mean ? n : 0, start, less, greater);
+            census_row_sse2(b_.positions.data(), static_cast<int>(b_.positions.size()), pv.row_ptr(y + ry) + rx,
+                            b_.reference16.data(), mean ? n : 0, start, less, greater);
         }
 #endif
         // The rest of the row, one window position at a time: branch-free.
@@ -188,7 +213,7 @@ public:
             for (int i = 0; i <= 2 * rx; ++i) {
                 if (!mean && i == rx && j == ry) continue;
                 const gray8* neighbour = pv.row_ptr(y + j) + i;
-                const int* ref = reference_.data();
+                const int* ref = reference.data();
                 for (int x = start; x < w; ++x) {
                     const int v = scale * neighbour[x];
                     less[x] |= static_cast<std::uint64_t>(v < ref[x]) << bit;
@@ -200,13 +225,30 @@ public:
 
 private:
     census_options options_;
-    image<gray8> padded_;
+    census_row_buffers& b_;
+    image_view<gray8> padded_;
     int width_;
-    std::vector<int> reference_, column_;
-    std::vector<std::int16_t> reference16_;
-    std::vector<const gray8*> positions_;
+};
+
+/// The buffers of census_cost_volume: both images' census_rows, one row of signatures of each
+/// image, the right row reversed.
+struct census_volume_buffers {
+    census_row_buffers left, right;
+    std::vector<std::uint64_t> ll, lg, sl, sg, rl, rg;
 };
 }  // namespace detail
+
+/// Memory of census_cost_volume kept between calls by the caller (border-replicated images, rows
+/// of signatures): computing the volumes of frame after frame of one size then allocates nothing
+/// after the first frame. Used by one call at a time; results never depend on it.
+class census_workspace {
+public:
+    /// Internal: the buffers, for the census kernels.
+    [[nodiscard]] detail::census_volume_buffers& buffers() noexcept { return buffers_; }
+
+private:
+    detail::census_volume_buffers buffers_;
+};
 
 /// The census transform of Sect. 3.6 (Eq. 3.24's comparisons). Throws vigil::error for an empty
 /// image or a window of more than 64 positions.
@@ -215,7 +257,8 @@ private:
     detail::require_census_options(options, "census_transform");
     census_image out{image<std::uint64_t>(src.width(), src.height()), image<std::uint64_t>(src.width(), src.height()),
                      options};
-    detail::census_rows rows(src, options);
+    detail::census_row_buffers buffers;
+    detail::census_rows rows(src, options, buffers);
     for (int y = 0; y < src.height(); ++y) rows.row(y, out.less.view().row_ptr(y), out.greater.view().row_ptr(y));
     return out;
 }
@@ -268,31 +311,116 @@ inline void census_costs(std::uint64_t la, std::uint64_t ga, const std::uint64_t
         out[i] = static_cast<std::uint8_t>(census_distance(la, ga, rl[i], rg[i], comparison, bits));
 }
 
-template <bool Simd>
-void census_cost_volume_impl(image_view<const gray8> left, image_view<const gray8> right, const census_options& options,
-                             cost_volume& volume) {
-    const int w = volume.width(), h = volume.height();
+#if VIGIL_SIMD_X86
+/// Population count of each 64-bit lane of an AVX2 vector (nibble table and psadbw).
+[[VIGIL_TARGET_AVX2]] inline __m256i popcount_epi64_avx2(__m256i v) noexcept {
+    const __m256i table = _mm256_setr_epi8(0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4, 0, 1, 1, 2, 1, 2, 2, 3, 1, 2,
+                                           2, 3, 2, 3, 3, 4);
+    const __m256i nibble = _mm256_set1_epi8(0x0f);
+    const __m256i lo = _mm256_shuffle_epi8(table, _mm256_and_si256(v, nibble));
+    const __m256i hi = _mm256_shuffle_epi8(table, _mm256_and_si256(_mm256_srli_epi16(v, 4), nibble));
+    return _mm256_sad_epu8(_mm256_add_epi8(lo, hi), _mm256_setzero_si256());
+}
+/// The counts of census_distance for right indices [k, k + 4), before Eq. 3.24's `bits -`.
+template <census_comparison Comparison>
+[[VIGIL_TARGET_AVX2]] inline __m256i census_counts_avx2(__m256i la, __m256i ga, const std::uint64_t* rl,
+                                                      const std::uint64_t* rg) noexcept {
+    const __m256i l = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rl));
+    if constexpr (Comparison == census_comparison::binary) return popcount_epi64_avx2(_mm256_xor_si256(la, l));
+    const __m256i g = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rg));
+    if constexpr (Comparison == census_comparison::ternary_hamming)
+        return popcount_epi64_avx2(_mm256_or_si256(_mm256_xor_si256(la, l), _mm256_xor_si256(ga, g)));
+    return popcount_epi64_avx2(_mm256_or_si256(_mm256_and_si256(la, l), _mm256_and_si256(ga, g)));
+}
+/// census_costs for 16 right indices at a time with AVX2; the rest one at a time.
+template <census_comparison Comparison>
+[[VIGIL_TARGET_AVX2]] inline void census_costs_avx2(std::uint64_t la, std::uint64_t ga, const std::uint64_t* rl,
+                                                    const std::uint64_t* rg, std::uint8_t* out, int valid, int bits) {
+    const __m256i vla = _mm256_set1_epi64x(static_cast<long long>(la));
+    const __m256i vga = _mm256_set1_epi64x(static_cast<long long>(ga));
+    const __m128i vbits = _mm_set1_epi8(static_cast<char>(bits));
+    const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+    int i = 0;
+    for (; i + 16 <= valid; i += 16) {
+        // Four vectors of four 64-bit counts; the packs work within 128-bit halves, so the 32-bit
+        // pairs of counts come out as (0 1, 4 5, 8 9, 12 13 | 2 3, 6 7, 10 11, 14 15): reordered.
+        const __m256i a = census_counts_avx2<Comparison>(vla, vga, rl + i, rg + i);
+        const __m256i b = census_counts_avx2<Comparison>(vla, vga, rl + i + 4, rg + i + 4);
+        const __m256i c = census_counts_avx2<Comparison>(vla, vga, rl + i + 8, rg + i + 8);
+        const __m256i d = census_counts_avx2<Comparison>(vla, vga, rl + i + 12, rg + i + 12);
+        const __m256i words = _mm256_permutevar8x32_epi32(
+            _mm256_packs_epi32(_mm256_packs_epi32(a, b), _mm256_packs_epi32(c, d)), order);
+        __m128i bytes = _mm_packus_epi16(_mm256_castsi256_si128(words), _mm256_extracti128_si256(words, 1));
+        if constexpr (Comparison == census_comparison::ternary_eq_3_24) bytes = _mm_subs_epu8(vbits, bytes);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), bytes);
+    }
+    for (; i < valid; ++i)
+        out[i] = static_cast<std::uint8_t>(census_distance(la, ga, rl[i], rg[i], Comparison, bits));
+}
+#endif
+
+/// The census kernels: plain C++, SSE2, AVX2 (the signatures are computed with SSE2 for both
+/// SIMD kernels).
+enum class census_kernel { portable, sse2, avx2 };
+
+[[nodiscard]] inline census_kernel best_census_kernel() noexcept {
+    if (cpu_has_avx2()) return census_kernel::avx2;
+    return VIGIL_SIMD_X86 ? census_kernel::sse2 : census_kernel::portable;
+}
+
+/// census_costs with `kernel`.
+inline void census_costs_with(census_kernel kernel, std::uint64_t la, std::uint64_t ga, const std::uint64_t* rl,
+                              const std::uint64_t* rg, std::uint8_t* out, int valid, census_comparison comparison,
+                              int bits) {
+#if VIGIL_SIMD_X86
+    if (kernel == census_kernel::avx2) {
+        switch (comparison) {
+            case census_comparison::binary:
+                return census_costs_avx2<census_comparison::binary>(la, ga, rl, rg, out, valid, bits);
+            case census_comparison::ternary_hamming:
+                return census_costs_avx2<census_comparison::ternary_hamming>(la, ga, rl, rg, out, valid, bits);
+            case census_comparison::ternary_eq_3_24:
+                return census_costs_avx2<census_comparison::ternary_eq_3_24>(la, ga, rl, rg, out, valid, bits);
+        }
+    }
+    if (kernel == census_kernel::sse2) return census_costs<true>(la, ga, rl, rg, out, valid, comparison, bits);
+#endif
+    census_costs<false>(la, ga, rl, rg, out, valid, comparison, bits);
+}
+
+/// Writes every entry of `volume` (already shaped), padding included.
+inline void census_cost_volume_impl(image_view<const gray8> left, image_view<const gray8> right,
+                                    const census_options& options, cost_volume& volume, census_volume_buffers& b,
+                                    census_kernel kernel) {
+    if (kernel == census_kernel::avx2 && !cpu_has_avx2())
+        fail("census_cost_volume: the AVX2 kernel was requested but this CPU has no AVX2");
+    if (kernel != census_kernel::portable && !VIGIL_SIMD_X86)
+        fail("census_cost_volume: SIMD kernels are not compiled in (VIGIL_NO_SIMD or not x86)");
+    const int w = volume.width(), h = volume.height(), padded = volume.padded_count();
     const disparity_range range = volume.range();
     const census_comparison comparison = options.comparison;
     const int bits = options.bits();
-    census_rows left_rows(left, options), right_rows(right, options);
-    std::vector<std::uint64_t> ll(static_cast<std::size_t>(w)), lg(ll.size()), sl(ll.size()), sg(ll.size());
-    std::vector<std::uint64_t> rl(ll.size()), rg(ll.size());
+    const std::uint8_t invalid = volume.invalid_cost();
+    census_rows left_rows(left, options, b.left), right_rows(right, options, b.right);
+    for (auto* v : {&b.ll, &b.lg, &b.sl, &b.sg, &b.rl, &b.rg}) v->resize(static_cast<std::size_t>(w));
     for (int y = 0; y < h; ++y) {
-        left_rows.row(y, ll.data(), lg.data());
-        right_rows.row(y, sl.data(), sg.data());
+        left_rows.row(y, b.ll.data(), b.lg.data());
+        right_rows.row(y, b.sl.data(), b.sg.data());
         // Reversed right row: rl[w - 1 - xr] = signature of right pixel xr, so that the right
         // pixels x - min_d - i for i = 0, 1, ... are consecutive.
         for (int x = 0; x < w; ++x) {
-            rl[static_cast<std::size_t>(w - 1 - x)] = sl[static_cast<std::size_t>(x)];
-            rg[static_cast<std::size_t>(w - 1 - x)] = sg[static_cast<std::size_t>(x)];
+            b.rl[static_cast<std::size_t>(w - 1 - x)] = b.sl[static_cast<std::size_t>(x)];
+            b.rg[static_cast<std::size_t>(w - 1 - x)] = b.sg[static_cast<std::size_t>(x)];
         }
         for (int x = 0; x < w; ++x) {
-            const int valid = std::min(range.count, x - range.min_disparity + 1);
-            if (valid <= 0) continue;  // stays invalid_cost()
-            const std::size_t start = static_cast<std::size_t>(w - 1 - (x - range.min_disparity));
-            census_costs<Simd>(ll[static_cast<std::size_t>(x)], lg[static_cast<std::size_t>(x)], rl.data() + start,
-                               rg.data() + start, volume.costs(x, y), valid, comparison, bits);
+            std::uint8_t* out = volume.costs(x, y);
+            const int valid = std::max(0, std::min(range.count, x - range.min_disparity + 1));
+            if (valid > 0) {
+                const std::size_t start = static_cast<std::size_t>(w - 1 - (x - range.min_disparity));
+                census_costs_with(kernel, b.ll[static_cast<std::size_t>(x)], b.lg[static_cast<std::size_t>(x)],
+                                  b.rl.data() + start, b.rg.data() + start, out, valid, comparison, bits);
+            }
+            std::memset(out + valid, invalid, static_cast<std::size_t>(padded - valid));  // no match, padding
         }
     }
 }
@@ -303,13 +431,20 @@ void census_cost_volume_impl(image_view<const gray8> left, image_view<const gray
 /// entry (x, y, d) = distance of the left signature at (x, y) and the right one at (x - d, y);
 /// disparities with x - d < 0 get the largest cost, options.bits(). Throws vigil::error for
 /// empty or differently sized images, or a range that does not fit the width. This overload
-/// reuses the memory of `volume`.
+/// reuses the memory of `volume` and of `workspace`: for frames of one size it allocates nothing
+/// after the first. Runs AVX2 where the CPU has it, else SSE2 (x86-64) or plain C++, with the
+/// same costs.
 inline void census_cost_volume(image_view<const gray8> left, image_view<const gray8> right, disparity_range range,
-                               const census_options& options, cost_volume& volume) {
+                               const census_options& options, cost_volume& volume, census_workspace& workspace) {
     require_stereo_pair(left, right, range, "census_cost_volume");
     detail::require_census_options(options, "census_cost_volume");
-    volume.reshape(left.width(), left.height(), range, static_cast<std::uint8_t>(options.bits()));
-    detail::census_cost_volume_impl<detail::stereo_simd>(left, right, options, volume);
+    volume.reshape_for_overwrite(left.width(), left.height(), range, static_cast<std::uint8_t>(options.bits()));
+    detail::census_cost_volume_impl(left, right, options, volume, workspace.buffers(), detail::best_census_kernel());
+}
+inline void census_cost_volume(image_view<const gray8> left, image_view<const gray8> right, disparity_range range,
+                               const census_options& options, cost_volume& volume) {
+    census_workspace workspace;
+    census_cost_volume(left, right, range, options, volume, workspace);
 }
 [[nodiscard]] inline cost_volume census_cost_volume(image_view<const gray8> left, image_view<const gray8> right,
                                                     disparity_range range, const census_options& options = {}) {

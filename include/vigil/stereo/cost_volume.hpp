@@ -113,6 +113,13 @@ public:
     /// Makes this a width x height x range.count volume with every entry invalid_cost, reusing the
     /// memory when it is large enough (repeated matching of same-sized frames allocates nothing).
     void reshape(int width, int height, disparity_range range, std::uint8_t invalid_cost = 255) {
+        reshape_for_overwrite(width, height, range, invalid_cost);
+        std::memset(data_.get(), invalid_cost, static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+                                                   static_cast<std::size_t>(padded_));
+    }
+    /// reshape() without setting the entries: they hold whatever they held (unspecified), for a
+    /// producer that writes every entry, padding included (census_cost_volume does).
+    void reshape_for_overwrite(int width, int height, disparity_range range, std::uint8_t invalid_cost = 255) {
         if (width <= 0 || height <= 0 || range.count <= 0)
             fail("cost_volume: size " + std::to_string(width) + "x" + std::to_string(height) + "x" +
                  std::to_string(range.count) + " must be positive");
@@ -126,7 +133,6 @@ public:
         range_ = range;
         padded_ = padded;
         invalid_ = invalid_cost;
-        std::memset(data_.get(), invalid_cost, n);
     }
 
     [[nodiscard]] int width() const noexcept { return width_; }
