@@ -80,6 +80,8 @@ inline image<gray8> replicate_border(image_view<const gray8> src, int rx, int ry
 /// bytes of each pixel are transposed into its 64-bit word. `positions[k]` points at the
 /// neighbour of pixel 0 for window position k; `centre` at pixel 0 itself. With `scale` = n > 0
 /// the mean reference is used: n * I(q) against the window sums `sums` (16-bit).
+/// Without `Greater` only `less` is computed (all the binary census needs).
+template <bool Greater>
 inline void census_row_sse2(const gray8* const* positions, int count, const gray8* centre, const std::int16_t* sums,
                             int scale, int end, std::uint64_t* less, std::uint64_t* greater) {
     const __m128i flip = _mm_set1_epi8(static_cast<char>(0x80)), zero = _mm_setzero_si128();
@@ -123,10 +125,10 @@ inline void census_row_sse2(const gray8* const* positions, int count, const gray
             }
             const __m128i bit = _mm_set1_epi8(static_cast<char>(1u << (k & 7)));
             lt[k >> 3] = _mm_or_si128(lt[k >> 3], _mm_and_si128(below, bit));
-            gt[k >> 3] = _mm_or_si128(gt[k >> 3], _mm_and_si128(above, bit));
+            if constexpr (Greater) gt[k >> 3] = _mm_or_si128(gt[k >> 3], _mm_and_si128(above, bit));
         }
         store(lt, less + x);
-        store(gt, greater + x);
+        if constexpr (Greater) store(gt, greater + x);
     }
 }
 #endif
@@ -146,8 +148,11 @@ struct census_row_buffers {
 /// the same size).
 class census_rows {
 public:
-    census_rows(image_view<const gray8> src, const census_options& options, census_row_buffers& buffers)
-        : options_(options), b_(buffers), width_(src.width()) {
+    /// Without `greater` the rows' `greater` signatures are not computed (left as they are): the
+    /// binary census reads `less` only.
+    census_rows(image_view<const gray8> src, const census_options& options, census_row_buffers& buffers,
+                bool greater = true)
+        : options_(options), b_(buffers), width_(src.width()), greater_(greater) {
         const int rx = options.radius_x, ry = options.radius_y;
         const int pw = src.width() + 2 * rx, ph = src.height() + 2 * ry;
         b_.padded.resize(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph));
@@ -201,8 +206,12 @@ public:
             for (int x = 0; x < w; ++x)  // window sums <= 64 * 255 fit 16 bits
                 b_.reference16[static_cast<std::size_t>(x)] = static_cast<std::int16_t>(reference[static_cast<std::size_t>(x)]);
             start = w / 16 * 16;
-            census_row_sse2(b_.positions.data(), static_cast<int>(b_.positions.size()), pv.row_ptr(y + ry) + rx,
-                            b_.reference16.data(), mean ? n : 0, start, less, greater);
+            if (greater_)
+                census_row_sse2<true>(b_.positions.data(), static_cast<int>(b_.positions.size()), pv.row_ptr(y + ry) + rx,
+                                      b_.reference16.data(), mean ? n : 0, start, less, greater);
+            else
+                census_row_sse2<false>(b_.positions.data(), static_cast<int>(b_.positions.size()), pv.row_ptr(y + ry) + rx,
+                                       b_.reference16.data(), mean ? n : 0, start, less, greater);
         }
 #endif
         // The rest of the row, one window position at a time: branch-free.
@@ -228,6 +237,7 @@ private:
     census_row_buffers& b_;
     image_view<gray8> padded_;
     int width_;
+    bool greater_;
 };
 
 /// The buffers of census_cost_volume: both images' census_rows, one row of signatures of each
@@ -401,7 +411,8 @@ inline void census_cost_volume_impl(image_view<const gray8> left, image_view<con
     const census_comparison comparison = options.comparison;
     const int bits = options.bits();
     const std::uint8_t invalid = volume.invalid_cost();
-    census_rows left_rows(left, options, b.left), right_rows(right, options, b.right);
+    const bool greater = comparison != census_comparison::binary;
+    census_rows left_rows(left, options, b.left, greater), right_rows(right, options, b.right, greater);
     for (auto* v : {&b.ll, &b.lg, &b.sl, &b.sg, &b.rl, &b.rg}) v->resize(static_cast<std::size_t>(w));
     for (int y = 0; y < h; ++y) {
         left_rows.row(y, b.ll.data(), b.lg.data());

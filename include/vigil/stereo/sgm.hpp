@@ -135,6 +135,8 @@ template <class V, int Directions, sgm_sums Mode, bool Tail>
         low[k] = V::min(low[k], l);
         sum = V::add(sum, l);
     }
+    // Totals: padding above every real total (<= 8 (255 + max_sgm_penalty) < 65535), for first_minimum.
+    if constexpr (Tail && Mode != sgm_sums::store) sum = V::tail(sum, count - i, 0xffff);
     V::store_sum(sum_out + i, sum);
 }
 
@@ -177,40 +179,6 @@ inline void sgm_distance_transform(const std::int16_t* previous, std::int16_t* o
     for (int i = count - 2; i >= 0; --i) out[i] = static_cast<std::int16_t>(std::min<int>(out[i], out[i + 1] + slope));
 }
 
-/// First index of the smallest of s[0 .. count).
-template <bool Simd>
-inline int first_minimum(const std::uint16_t* s, int count) {
-    int i = 0, best = 0;
-    unsigned best_value = 0xffffffffu;
-#if VIGIL_SIMD_X86
-    if constexpr (Simd) {
-        if (count >= 8) {
-            const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
-            const __m128i eight = _mm_set1_epi16(8);
-            __m128i vbest = _mm_set1_epi16(0x7fff), vindex = _mm_setzero_si128();
-            __m128i current = _mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7);
-            for (; i + 8 <= count; i += 8) {
-                const __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)), flip);
-                const __m128i less = _mm_cmplt_epi16(v, vbest);
-                vbest = _mm_min_epi16(v, vbest);
-                vindex = _mm_or_si128(_mm_and_si128(less, current), _mm_andnot_si128(less, vindex));
-                current = _mm_add_epi16(current, eight);
-            }
-            alignas(16) std::int16_t values[8], indices[8];
-            _mm_store_si128(reinterpret_cast<__m128i*>(values), _mm_xor_si128(vbest, flip));
-            _mm_store_si128(reinterpret_cast<__m128i*>(indices), vindex);
-            for (int k = 0; k < 8; ++k) {
-                const unsigned v = static_cast<std::uint16_t>(values[k]);
-                if (v < best_value || (v == best_value && indices[k] < best)) best_value = v, best = indices[k];
-            }
-        }
-    }
-#endif
-    for (; i < count; ++i)
-        if (s[i] < best_value) best_value = s[i], best = i;
-    return best;
-}
-
 inline void require_sgm_options(const cost_volume& costs, const sgm_options& o) {
     if (costs.empty()) fail("semi_global_matching: empty cost volume");
     if (o.paths != 0 && o.paths != 1 && o.paths != 2 && o.paths != 4 && o.paths != 8)
@@ -224,15 +192,15 @@ inline void require_sgm_options(const cost_volume& costs, const sgm_options& o) 
 
 /// Winner-takes-all over the summed costs of one row (Sect. 3.7), with sub-pixel refinement,
 /// uniqueness and the left-right check; writes the disparities of row y.
-template <bool Simd>
-void sgm_select_row(const std::uint16_t* row_sums, int width, const cost_volume& costs, const sgm_options& o,
+template <class V>
+[[gnu::always_inline]] inline void sgm_select_row(const std::uint16_t* row_sums, int width, const cost_volume& costs, const sgm_options& o,
                     float* out, std::vector<int>& best, std::vector<int>& right_disparity,
                     std::vector<unsigned>& right_cost) {
     const int count = costs.range().count, padded = costs.padded_count(), m = costs.range().min_disparity;
     std::fill(right_cost.begin(), right_cost.end(), 0xffffffffu);
     for (int x = 0; x < width; ++x) {
         const std::uint16_t* s = row_sums + static_cast<std::size_t>(x) * padded;
-        const int i = first_minimum<Simd>(s, count);
+        const int i = V::first_minimum(s, count, (count + V::lanes - 1) / V::lanes * V::lanes);
         const unsigned minimum = s[i];
         const int d = m + i;
         best[static_cast<std::size_t>(x)] = -1;
@@ -384,7 +352,7 @@ struct sgm_run {
         const int directions = o.paths == 0 ? 0 : o.paths <= 2 ? 1 : o.paths == 4 ? 2 : 4;
         grown(b.totals, static_cast<std::size_t>(w) * padded);
         const auto select = [this](int y) {
-            sgm_select_row<V::lanes != 1>(b.totals.get(), w, costs, o, out.row_ptr(y), b.best, b.right_disparity,
+            sgm_select_row<V>(b.totals.get(), w, costs, o, out.row_ptr(y), b.best, b.right_disparity,
                                           b.right_cost);
         };
         if (o.paths <= 1) {  // one pass, no sum volume

@@ -66,6 +66,14 @@ struct sgm_lanes1 {
     /// Lanes at and beyond `valid` set to `value` (never needed for one lane).
     static sgm_lanes1 tail(sgm_lanes1 a, int /*valid*/, int /*value*/) noexcept { return a; }
     static int minimum(sgm_lanes1 a) noexcept { return a.v; }
+    /// First index of the smallest of s[0 .. count). The vector forms scan s[0 .. end), `count`
+    /// rounded up to their lanes, whose padding holds 0xffff, above every total.
+    static int first_minimum(const std::uint16_t* s, int count, int /*padded*/) noexcept {
+        int best = 0;
+        for (int i = 1; i < count; ++i)
+            if (s[i] < s[best]) best = i;
+        return best;
+    }
 };
 
 #if VIGIL_SIMD_X86
@@ -96,6 +104,21 @@ struct sgm_lanes8 {
         m = _mm_min_epi16(m, _mm_srli_si128(m, 4));
         m = _mm_min_epi16(m, _mm_srli_si128(m, 2));
         return _mm_cvtsi128_si32(m) & 0xffff;
+    }
+    /// The smallest total (unsigned, through a sign flip), then its first lane by comparison.
+    static int first_minimum(const std::uint16_t* s, int /*count*/, int end) noexcept {
+        const __m128i flip = _mm_set1_epi16(static_cast<short>(0x8000));
+        __m128i m = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s)), flip);
+        for (int i = 8; i < end; i += 8)
+            m = _mm_min_epi16(m, _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)), flip));
+        m = _mm_min_epi16(m, _mm_srli_si128(m, 8));
+        m = _mm_min_epi16(m, _mm_srli_si128(m, 4));
+        m = _mm_min_epi16(m, _mm_srli_si128(m, 2));
+        const __m128i smallest = _mm_xor_si128(_mm_set1_epi16(static_cast<short>(_mm_cvtsi128_si32(m))), flip);
+        for (int i = 0;; i += 8) {
+            const __m128i eq = _mm_cmpeq_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)), smallest);
+            if (const unsigned bits = static_cast<unsigned>(_mm_movemask_epi8(eq))) return i + __builtin_ctz(bits) / 2;
+        }
     }
 };
 
@@ -131,6 +154,18 @@ struct sgm_lanes16 {
     [[VIGIL_TARGET_AVX2]] static int minimum(sgm_lanes16 a) noexcept {
         const __m128i m = _mm_min_epu16(_mm256_castsi256_si128(a.v), _mm256_extracti128_si256(a.v, 1));
         return _mm_cvtsi128_si32(_mm_minpos_epu16(m)) & 0xffff;
+    }
+    /// The smallest total by a vector minimum, then its first lane by comparison.
+    [[VIGIL_TARGET_AVX2]] static int first_minimum(const std::uint16_t* s, int /*count*/, int end) noexcept {
+        __m256i m = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s));
+        for (int i = 16; i < end; i += 16)
+            m = _mm256_min_epu16(m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + i)));
+        const __m128i half = _mm_min_epu16(_mm256_castsi256_si128(m), _mm256_extracti128_si256(m, 1));
+        const __m256i smallest = _mm256_broadcastw_epi16(_mm_minpos_epu16(half));
+        for (int i = 0;; i += 16) {
+            const __m256i eq = _mm256_cmpeq_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(s + i)), smallest);
+            if (const unsigned bits = static_cast<unsigned>(_mm256_movemask_epi8(eq))) return i + __builtin_ctz(bits) / 2;
+        }
     }
 };
 #endif
