@@ -127,6 +127,11 @@ void add_cases(vigil_bench::harness& h, const std::string& pair) {
                 cv::Ptr<cv::StereoSGBM> sgbm;
                 cv::Mat d16;
                 std::vector<census_sgm_matcher> matchers;
+                // The same through the free functions, a cost volume and workspaces kept between calls.
+                cost_volume volume;
+                census_workspace census_ws;
+                sgm_workspace sgm_ws;
+                image<float> free_output;
             };
             auto s = std::make_shared<state>();
             vigil_bench::bench_case bc;
@@ -138,6 +143,12 @@ void add_cases(vigil_bench::harness& h, const std::string& pair) {
                 bc.ours.push_back({variants[i].name, [s, i] {
                                        (void)s->matchers[i].match(s->c.left_view(), s->c.right_view(), {0, s->c.disparities});
                                    }});
+            bc.ours.push_back({"volume + SGM 8", [s] {
+                                   census_cost_volume(s->c.left_view(), s->c.right_view(), {0, s->c.disparities}, {},
+                                                      s->volume, s->census_ws);
+                                   semi_global_matching(s->volume, sgm_options{}, s->sgm_ws, s->free_output.view());
+                               }});
+            s->free_output = image<float>(s->c.left.cols, s->c.left.rows);
             bc.outputs = [s, variants] {
                 const double theirs = bad2(from_sgbm(s->d16).cview(), s->c.truth);
                 char text[160];
@@ -148,6 +159,9 @@ void add_cases(vigil_bench::harness& h, const std::string& pair) {
                     worse = worse || ours > theirs;
                     n += std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), " %.2f%%", ours);
                 }
+                const double free_functions = bad2(s->free_output.cview(), s->c.truth);
+                worse = worse || free_functions > theirs;
+                std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), " %.2f%%", free_functions);
                 return worse ? "DIFFERENT: vigil less accurate; " + std::string(text) : std::string(text);
             };
             bc.note = std::to_string(s->c.left.cols) + "x" + std::to_string(s->c.left.rows) + ", " +

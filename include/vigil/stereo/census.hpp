@@ -398,41 +398,49 @@ inline void census_costs_with(census_kernel kernel, std::uint64_t la, std::uint6
     census_costs<false>(la, ga, rl, rg, out, valid, comparison, bits);
 }
 
+/// The census costs of one row: pixel x's `padded` entries at out + x * padded, entry i for
+/// disparity range.min_disparity + i; entries without a right pixel and the padding get
+/// `invalid`. ll, lg: the left row's signatures; rl, rg: the right row's, reversed
+/// (rl[w - 1 - xr] for right pixel xr), so that the right pixels x - min_d - i are consecutive.
+inline void census_cost_row(census_kernel kernel, const std::uint64_t* ll, const std::uint64_t* lg,
+                            const std::uint64_t* rl, const std::uint64_t* rg, std::uint8_t* out, int w,
+                            disparity_range range, int padded, census_comparison comparison, int bits,
+                            std::uint8_t invalid) {
+    for (int x = 0; x < w; ++x, out += padded) {
+        const int valid = std::max(0, std::min(range.count, x - range.min_disparity + 1));
+        if (valid > 0) {
+            const std::size_t start = static_cast<std::size_t>(w - 1 - (x - range.min_disparity));
+            census_costs_with(kernel, ll[x], lg[x], rl + start, rg + start, out, valid, comparison, bits);
+        }
+        std::memset(out + valid, invalid, static_cast<std::size_t>(padded - valid));  // no match, padding
+    }
+}
+
+/// Fails when `kernel` cannot run here.
+inline void require_census_kernel(census_kernel kernel, const char* what) {
+    if (kernel == census_kernel::avx2 && !cpu_has_avx2())
+        fail(std::string(what) + ": the AVX2 kernel was requested but this CPU has no AVX2");
+    if (kernel != census_kernel::portable && !VIGIL_SIMD_X86)
+        fail(std::string(what) + ": SIMD kernels are not compiled in (VIGIL_NO_SIMD or not x86)");
+}
+
 /// Writes every entry of `volume` (already shaped), padding included.
 inline void census_cost_volume_impl(image_view<const gray8> left, image_view<const gray8> right,
                                     const census_options& options, cost_volume& volume, census_volume_buffers& b,
                                     census_kernel kernel) {
-    if (kernel == census_kernel::avx2 && !cpu_has_avx2())
-        fail("census_cost_volume: the AVX2 kernel was requested but this CPU has no AVX2");
-    if (kernel != census_kernel::portable && !VIGIL_SIMD_X86)
-        fail("census_cost_volume: SIMD kernels are not compiled in (VIGIL_NO_SIMD or not x86)");
-    const int w = volume.width(), h = volume.height(), padded = volume.padded_count();
-    const disparity_range range = volume.range();
-    const census_comparison comparison = options.comparison;
-    const int bits = options.bits();
-    const std::uint8_t invalid = volume.invalid_cost();
-    const bool greater = comparison != census_comparison::binary;
+    require_census_kernel(kernel, "census_cost_volume");
+    const int w = volume.width(), h = volume.height();
+    const bool greater = options.comparison != census_comparison::binary;
     census_rows left_rows(left, options, b.left, greater), right_rows(right, options, b.right, greater);
     for (auto* v : {&b.ll, &b.lg, &b.sl, &b.sg, &b.rl, &b.rg}) v->resize(static_cast<std::size_t>(w));
     for (int y = 0; y < h; ++y) {
         left_rows.row(y, b.ll.data(), b.lg.data());
         right_rows.row(y, b.sl.data(), b.sg.data());
-        // Reversed right row: rl[w - 1 - xr] = signature of right pixel xr, so that the right
-        // pixels x - min_d - i for i = 0, 1, ... are consecutive.
-        for (int x = 0; x < w; ++x) {
-            b.rl[static_cast<std::size_t>(w - 1 - x)] = b.sl[static_cast<std::size_t>(x)];
-            b.rg[static_cast<std::size_t>(w - 1 - x)] = b.sg[static_cast<std::size_t>(x)];
-        }
-        for (int x = 0; x < w; ++x) {
-            std::uint8_t* out = volume.costs(x, y);
-            const int valid = std::max(0, std::min(range.count, x - range.min_disparity + 1));
-            if (valid > 0) {
-                const std::size_t start = static_cast<std::size_t>(w - 1 - (x - range.min_disparity));
-                census_costs_with(kernel, b.ll[static_cast<std::size_t>(x)], b.lg[static_cast<std::size_t>(x)],
-                                  b.rl.data() + start, b.rg.data() + start, out, valid, comparison, bits);
-            }
-            std::memset(out + valid, invalid, static_cast<std::size_t>(padded - valid));  // no match, padding
-        }
+        std::reverse_copy(b.sl.begin(), b.sl.end(), b.rl.begin());
+        std::reverse_copy(b.sg.begin(), b.sg.end(), b.rg.begin());
+        census_cost_row(kernel, b.ll.data(), b.lg.data(), b.rl.data(), b.rg.data(), volume.costs(0, y), w,
+                        volume.range(), volume.padded_count(), options.comparison, options.bits(),
+                        volume.invalid_cost());
     }
 }
 

@@ -120,7 +120,7 @@ enum class sgm_sums { store, total, alone };
 /// padding, set to the sentinel so that they never win a minimum.
 template <class V, int Directions, sgm_sums Mode, bool Tail>
 [[gnu::always_inline]] inline void sgm_block(int i, const std::uint8_t* c, const sgm_path* paths, const V* jump,
-                                             const V* base, V* low, V p1, const std::uint16_t* sum_in,
+                                             const V* base, V* low, const V& p1, const std::uint16_t* sum_in,
                                              std::uint16_t* sum_out, int count) {
     const V cost = V::costs(c + i);
     V sum = V::splat(0);
@@ -179,8 +179,7 @@ inline void sgm_distance_transform(const std::int16_t* previous, std::int16_t* o
     for (int i = count - 2; i >= 0; --i) out[i] = static_cast<std::int16_t>(std::min<int>(out[i], out[i + 1] + slope));
 }
 
-inline void require_sgm_options(const cost_volume& costs, const sgm_options& o) {
-    if (costs.empty()) fail("semi_global_matching: empty cost volume");
+inline void require_sgm_options(const sgm_options& o) {
     if (o.paths != 0 && o.paths != 1 && o.paths != 2 && o.paths != 4 && o.paths != 8)
         fail("semi_global_matching: paths = " + std::to_string(o.paths) + ", expected 0, 1, 2, 4 or 8");
     if (o.smooth.p1 < 0 || o.smooth.p2 < 0 || o.smooth.p1 > max_sgm_penalty || o.smooth.p2 > max_sgm_penalty)
@@ -192,11 +191,30 @@ inline void require_sgm_options(const cost_volume& costs, const sgm_options& o) 
 
 /// Winner-takes-all over the summed costs of one row (Sect. 3.7), with sub-pixel refinement,
 /// uniqueness and the left-right check; writes the disparities of row y.
+inline void require_sgm_options(const cost_volume& costs, const sgm_options& o) {
+    if (costs.empty()) fail("semi_global_matching: empty cost volume");
+    require_sgm_options(o);
+}
+
+/// The shape of the data costs SGM runs on: width x height pixels, the disparities of `range`,
+/// `padded` entries per pixel (range.count rounded up to cost_volume::lanes).
+struct sgm_geometry {
+    int width, height;
+    disparity_range range;
+    int padded;
+};
+
+/// The data costs of a cost volume, row by row (the costs of row y, pixel x at x * padded).
+struct sgm_volume_rows {
+    const cost_volume& volume;
+    [[nodiscard]] const std::uint8_t* row(int y, bool /*first_pass*/) const noexcept { return volume.costs(0, y); }
+};
+
 template <class V>
-[[gnu::always_inline]] inline void sgm_select_row(const std::uint16_t* row_sums, int width, const cost_volume& costs, const sgm_options& o,
-                    float* out, std::vector<int>& best, std::vector<int>& right_disparity,
-                    std::vector<unsigned>& right_cost) {
-    const int count = costs.range().count, padded = costs.padded_count(), m = costs.range().min_disparity;
+[[gnu::always_inline]] inline void sgm_select_row(const std::uint16_t* row_sums, const sgm_geometry& g,
+                                                  const sgm_options& o, float* out, std::vector<int>& best,
+                                                  std::vector<int>& right_disparity, std::vector<unsigned>& right_cost) {
+    const int width = g.width, count = g.range.count, padded = g.padded, m = g.range.min_disparity;
     std::fill(right_cost.begin(), right_cost.end(), 0xffffffffu);
     for (int x = 0; x < width; ++x) {
         const std::uint16_t* s = row_sums + static_cast<std::size_t>(x) * padded;
@@ -247,9 +265,10 @@ template <class V>
 /// costs to the stored sums and selects each row's disparities from the totals. All directions of
 /// a pass are computed together at each pixel, so its costs are loaded and its sums stored once.
 /// With 0 or 1 paths there is one pass and no sum volume.
-template <class V>
+template <class V, class Rows>
 struct sgm_run {
-    const cost_volume& costs;
+    const sgm_geometry g;
+    Rows& source;
     const sgm_options& o;
     sgm_buffers& b;
     image_view<float> out;
@@ -266,9 +285,10 @@ struct sgm_run {
 
     static constexpr int guard = 16;
 
-    sgm_run(const cost_volume& c, const sgm_options& options, sgm_buffers& buffers, image_view<float> output)
-        : costs(c), o(options), b(buffers), out(output), w(c.width()), h(c.height()), count(c.range().count),
-          padded(c.padded_count()), stride(c.padded_count() + guard),
+    sgm_run(const sgm_geometry& geometry, Rows& row_source, const sgm_options& options, sgm_buffers& buffers,
+            image_view<float> output)
+        : g(geometry), source(row_source), o(options), b(buffers), out(output), w(geometry.width), h(geometry.height),
+          count(geometry.range.count), padded(geometry.padded), stride(geometry.padded + guard),
           p1(options.smooth.model == smoothness_model::potts ? options.smooth.p2 : options.smooth.p1),
           p2(options.smooth.p2), linear(options.smooth.model == smoothness_model::truncated_linear) {
         const std::size_t row_slots = static_cast<std::size_t>(w) + 1;
@@ -305,6 +325,7 @@ struct sgm_run {
         constexpr int n = Directions > 0 ? Directions : 1;
         constexpr int offsets[3] = {0, -1, 1};  // columns of the previous row: vertical, diagonals
         const int parity = y & 1;
+        const std::uint8_t* const cost_row = source.row(y, forward);
         for (int step = 0; step < w; ++step) {
             const int x = forward ? step : w - 1 - step;
             sgm_path paths[n];
@@ -326,13 +347,14 @@ struct sgm_run {
                 }
             int minima[n];
             const std::size_t at = (static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)) * padded;
+            const std::uint8_t* c = cost_row + static_cast<std::size_t>(x) * padded;
             std::uint16_t* row_total = b.totals.get() + static_cast<std::size_t>(x) * padded;
             if constexpr (Mode == sgm_sums::store)
-                sgm_pixel<V, Directions, Mode>(costs.costs(x, y), paths, minima, nullptr, sums + at, count, p1, p2);
+                sgm_pixel<V, Directions, Mode>(c, paths, minima, nullptr, sums + at, count, p1, p2);
             else if constexpr (Mode == sgm_sums::total)
-                sgm_pixel<V, Directions, Mode>(costs.costs(x, y), paths, minima, sums + at, row_total, count, p1, p2);
+                sgm_pixel<V, Directions, Mode>(c, paths, minima, sums + at, row_total, count, p1, p2);
             else
-                sgm_pixel<V, Directions, Mode>(costs.costs(x, y), paths, minima, nullptr, row_total, count, p1, p2);
+                sgm_pixel<V, Directions, Mode>(c, paths, minima, nullptr, row_total, count, p1, p2);
             if constexpr (Directions >= 1) horizontal_minimum[step & 1] = minima[0];
             for (int k = 1; k < Directions; ++k) row_minima[k - 1][parity][x] = minima[k];
         }
@@ -348,13 +370,13 @@ struct sgm_run {
         }
     }
 
+    [[gnu::always_inline]] void select(int y) {
+        sgm_select_row<V>(b.totals.get(), g, o, out.row_ptr(y), b.best, b.right_disparity, b.right_cost);
+    }
+
     [[gnu::always_inline]] void run() {
         const int directions = o.paths == 0 ? 0 : o.paths <= 2 ? 1 : o.paths == 4 ? 2 : 4;
         grown(b.totals, static_cast<std::size_t>(w) * padded);
-        const auto select = [this](int y) {
-            sgm_select_row<V>(b.totals.get(), w, costs, o, out.row_ptr(y), b.best, b.right_disparity,
-                                          b.right_cost);
-        };
         if (o.paths <= 1) {  // one pass, no sum volume
             for (int y = 0; y < h; ++y) {
                 if (directions == 0) row<0, sgm_sums::alone>(y, true, y == 0, nullptr);
@@ -375,16 +397,19 @@ struct sgm_run {
 /// The kernels: plain C++, SSE2, AVX2.
 enum class sgm_kernel { portable, sse2, avx2 };
 
-inline void sgm_portable(const cost_volume& c, const sgm_options& o, sgm_buffers& b, image_view<float> out) {
-    sgm_run<sgm_lanes1>(c, o, b, out).run();
+template <class Rows>
+void sgm_portable(const sgm_geometry& g, Rows& rows, const sgm_options& o, sgm_buffers& b, image_view<float> out) {
+    sgm_run<sgm_lanes1, Rows>(g, rows, o, b, out).run();
 }
 #if VIGIL_SIMD_X86
-inline void sgm_sse2(const cost_volume& c, const sgm_options& o, sgm_buffers& b, image_view<float> out) {
-    sgm_run<sgm_lanes8>(c, o, b, out).run();
+template <class Rows>
+void sgm_sse2(const sgm_geometry& g, Rows& rows, const sgm_options& o, sgm_buffers& b, image_view<float> out) {
+    sgm_run<sgm_lanes8, Rows>(g, rows, o, b, out).run();
 }
-[[VIGIL_TARGET_AVX2]] inline void sgm_avx2(const cost_volume& c, const sgm_options& o, sgm_buffers& b,
-                                           image_view<float> out) {
-    sgm_run<sgm_lanes16>(c, o, b, out).run();
+template <class Rows>
+[[VIGIL_TARGET_AVX2]] void sgm_avx2(const sgm_geometry& g, Rows& rows, const sgm_options& o, sgm_buffers& b,
+                                    image_view<float> out) {
+    sgm_run<sgm_lanes16, Rows>(g, rows, o, b, out).run();
 }
 #endif
 
@@ -394,25 +419,36 @@ inline void sgm_sse2(const cost_volume& c, const sgm_options& o, sgm_buffers& b,
     return VIGIL_SIMD_X86 ? sgm_kernel::sse2 : sgm_kernel::portable;
 }
 
-inline void semi_global_matching_impl(const cost_volume& costs, const sgm_options& o, sgm_workspace& workspace,
-                                      image_view<float> out, sgm_kernel kernel) {
-    require_sgm_options(costs, o);
-    if (out.width() != costs.width() || out.height() != costs.height())
+/// SGM over the data costs that `rows` gives, row by row, into `out` (g's size), with `kernel`.
+/// `rows.row(y, first_pass)` is called once per row and pass (first pass: y = 0, 1, ...; second
+/// pass: y = h - 1, ..., 0) and must return that row's costs, valid until its next call.
+template <class Rows>
+void sgm_dispatch(const sgm_geometry& g, Rows& rows, const sgm_options& o, sgm_workspace& workspace,
+                  image_view<float> out, sgm_kernel kernel) {
+    require_sgm_options(o);
+    if (out.width() != g.width || out.height() != g.height)
         fail("semi_global_matching: output is " + std::to_string(out.width()) + "x" + std::to_string(out.height()) +
-             " but the cost volume is " + std::to_string(costs.width()) + "x" + std::to_string(costs.height()));
+             " but the costs are " + std::to_string(g.width) + "x" + std::to_string(g.height));
     switch (kernel) {
 #if VIGIL_SIMD_X86
         case sgm_kernel::avx2:
             if (!cpu_has_avx2()) fail("semi_global_matching: the AVX2 kernel was requested but this CPU has no AVX2");
-            sgm_avx2(costs, o, workspace.buffers(), out);
+            sgm_avx2(g, rows, o, workspace.buffers(), out);
             return;
-        case sgm_kernel::sse2: sgm_sse2(costs, o, workspace.buffers(), out); return;
+        case sgm_kernel::sse2: sgm_sse2(g, rows, o, workspace.buffers(), out); return;
 #else
         case sgm_kernel::avx2:
         case sgm_kernel::sse2: fail("semi_global_matching: SIMD kernels are not compiled in (VIGIL_NO_SIMD or not x86)");
 #endif
-        case sgm_kernel::portable: sgm_portable(costs, o, workspace.buffers(), out); return;
+        case sgm_kernel::portable: sgm_portable(g, rows, o, workspace.buffers(), out); return;
     }
+}
+
+inline void semi_global_matching_impl(const cost_volume& costs, const sgm_options& o, sgm_workspace& workspace,
+                                      image_view<float> out, sgm_kernel kernel) {
+    require_sgm_options(costs, o);
+    sgm_volume_rows rows{costs};
+    sgm_dispatch({costs.width(), costs.height(), costs.range(), costs.padded_count()}, rows, o, workspace, out, kernel);
 }
 
 }  // namespace detail
