@@ -138,8 +138,9 @@ TEST_CASE("census: Eq. 3.23-3.24 by hand, mean reference (MCEN)") {
 }
 
 TEST_CASE("census: cost volume equals the definition everywhere") {
-    // Few grey levels make ties frequent, so the three comparisons really differ.
-    const auto left = random_image(40, 7, 3, 4), right = random_image(40, 7, 4, 4);
+    // Few grey levels make ties frequent, so the three comparisons really differ. Width 57: the
+    // AVX2 signatures do 32 pixels, SSE2 the next 16, the scalar code the last 9.
+    const auto left = random_image(57, 7, 3, 4), right = random_image(57, 7, 4, 4);
     const disparity_range range{1, 21};  // 21: not a multiple of the SIMD width
     for (const auto reference : {census_reference::centre, census_reference::mean})
         for (const auto comparison :
@@ -153,8 +154,8 @@ TEST_CASE("census: cost volume equals the definition everywhere") {
                 if (detail::stereo_simd && detail::cpu_has_avx2()) kernels.push_back(detail::census_kernel::avx2);
                 for (const auto kernel : kernels) {
                     // Into a volume holding other values: every entry, padding included, is written.
-                    cost_volume v(40, 7, range, 77);
-                    v.reshape_for_overwrite(40, 7, range, static_cast<std::uint8_t>(o.bits()));
+                    cost_volume v(57, 7, range, 77);
+                    v.reshape_for_overwrite(57, 7, range, static_cast<std::uint8_t>(o.bits()));
                     detail::census_volume_buffers ws;
                     detail::census_cost_volume_impl(left, right, o, v, ws, kernel);
                     volumes.push_back(std::move(v));
@@ -162,7 +163,7 @@ TEST_CASE("census: cost volume equals the definition everywhere") {
                 for (const cost_volume& v : volumes) {
                     CHECK(v.invalid_cost() == o.bits());
                     for (int y = 0; y < 7; ++y)
-                        for (int x = 0; x < 40; ++x) {
+                        for (int x = 0; x < 57; ++x) {
                             for (int d = range.min_disparity; d <= range.max_disparity(); ++d) {
                                 const int expected = x - d < 0 ? o.bits() : brute_census(left, x, right, x - d, y, o);
                                 REQUIRE(v.at(x, y, d) == expected);

@@ -63,6 +63,14 @@ inline void require_census_options(const census_options& o, const char* what) {
         fail(std::string(what) + ": census window " + std::to_string(2 * o.radius_x + 1) + "x" +
              std::to_string(2 * o.radius_y + 1) + " must compare between 1 and 64 positions");
 }
+/// The census kernels (signatures and costs): plain C++, SSE2, AVX2.
+enum class census_kernel { portable, sse2, avx2 };
+
+[[nodiscard]] inline census_kernel best_census_kernel() noexcept {
+    if (cpu_has_avx2()) return census_kernel::avx2;
+    return VIGIL_SIMD_X86 ? census_kernel::sse2 : census_kernel::portable;
+}
+
 /// The image with a replicated border of rx columns and ry rows on each side.
 inline image<gray8> replicate_border(image_view<const gray8> src, int rx, int ry) {
     image<gray8> out(src.width() + 2 * rx, src.height() + 2 * ry);
@@ -131,6 +139,70 @@ inline void census_row_sse2(const gray8* const* positions, int count, const gray
         if constexpr (Greater) store(gt, greater + x);
     }
 }
+/// The eight byte planes b[0..8) of 32 pixels (bit group g of pixel i in byte i of b[g]) as the
+/// pixels' 64-bit words: the unpack sequence of census_row_sse2 within each 128-bit half (pixels
+/// 0-15 and 16-31), then the halves put in place.
+[[VIGIL_TARGET_AVX2]] inline void census_store_avx2(const __m256i* b, std::uint64_t* dst) {
+    const __m256i a01l = _mm256_unpacklo_epi8(b[0], b[1]), a01h = _mm256_unpackhi_epi8(b[0], b[1]);
+    const __m256i a23l = _mm256_unpacklo_epi8(b[2], b[3]), a23h = _mm256_unpackhi_epi8(b[2], b[3]);
+    const __m256i a45l = _mm256_unpacklo_epi8(b[4], b[5]), a45h = _mm256_unpackhi_epi8(b[4], b[5]);
+    const __m256i a67l = _mm256_unpacklo_epi8(b[6], b[7]), a67h = _mm256_unpackhi_epi8(b[6], b[7]);
+    const __m256i q[8] = {_mm256_unpacklo_epi16(a01l, a23l), _mm256_unpackhi_epi16(a01l, a23l),
+                          _mm256_unpacklo_epi16(a01h, a23h), _mm256_unpackhi_epi16(a01h, a23h),
+                          _mm256_unpacklo_epi16(a45l, a67l), _mm256_unpackhi_epi16(a45l, a67l),
+                          _mm256_unpacklo_epi16(a45h, a67h), _mm256_unpackhi_epi16(a45h, a67h)};
+    for (int k = 0; k < 4; ++k) {
+        // Pixels 4k, 4k + 1 (low half) and 16 + 4k, 17 + 4k (high half); then 4k + 2, 4k + 3, ...
+        const __m256i lo = _mm256_unpacklo_epi32(q[k], q[k + 4]), hi = _mm256_unpackhi_epi32(q[k], q[k + 4]);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + 4 * k), _mm256_permute2x128_si256(lo, hi, 0x20));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + 16 + 4 * k), _mm256_permute2x128_si256(lo, hi, 0x31));
+    }
+}
+/// census_row_sse2 for 32 pixels at a time with AVX2 (pixels [0, end), end a multiple of 32).
+template <bool Greater>
+[[VIGIL_TARGET_AVX2]] inline void census_row_avx2(const gray8* const* positions, int count, const gray8* centre,
+                                                  const std::int16_t* sums, int scale, int end, std::uint64_t* less,
+                                                  std::uint64_t* greater) {
+    const __m256i flip = _mm256_set1_epi8(static_cast<char>(0x80));
+    const __m256i vscale = _mm256_set1_epi16(static_cast<short>(scale));
+    for (int x = 0; x < end; x += 32) {
+        __m256i lt[8], gt[8];
+        for (int g = 0; g < 8; ++g) lt[g] = gt[g] = _mm256_setzero_si256();
+        __m256i ref8 = _mm256_setzero_si256(), ref_lo = ref8, ref_hi = ref8;
+        if (scale) {
+            ref_lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sums + x));
+            ref_hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sums + x + 16));
+        } else {
+            ref8 = _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(centre + x)), flip);
+        }
+        for (int k = 0; k < count; ++k) {
+            __m256i below, above;
+            if (scale) {
+                const gray8* q = positions[k] + x;
+                const __m256i lo = _mm256_mullo_epi16(
+                    _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q))), vscale);
+                const __m256i hi = _mm256_mullo_epi16(
+                    _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16))), vscale);
+                // packs works within 128-bit halves: (0-7, 16-23 | 8-15, 24-31), reordered.
+                below = _mm256_permute4x64_epi64(
+                    _mm256_packs_epi16(_mm256_cmpgt_epi16(ref_lo, lo), _mm256_cmpgt_epi16(ref_hi, hi)), 0xd8);
+                if constexpr (Greater)
+                    above = _mm256_permute4x64_epi64(
+                        _mm256_packs_epi16(_mm256_cmpgt_epi16(lo, ref_lo), _mm256_cmpgt_epi16(hi, ref_hi)), 0xd8);
+            } else {
+                const __m256i v = _mm256_xor_si256(
+                    _mm256_loadu_si256(reinterpret_cast<const __m256i*>(positions[k] + x)), flip);
+                below = _mm256_cmpgt_epi8(ref8, v);
+                if constexpr (Greater) above = _mm256_cmpgt_epi8(v, ref8);
+            }
+            const __m256i bit = _mm256_set1_epi8(static_cast<char>(1u << (k & 7)));
+            lt[k >> 3] = _mm256_or_si256(lt[k >> 3], _mm256_and_si256(below, bit));
+            if constexpr (Greater) gt[k >> 3] = _mm256_or_si256(gt[k >> 3], _mm256_and_si256(above, bit));
+        }
+        census_store_avx2(lt, less + x);
+        if constexpr (Greater) census_store_avx2(gt, greater + x);
+    }
+}
 #endif
 }  // namespace detail
 
@@ -140,7 +212,7 @@ struct census_row_buffers {
     std::vector<gray8> padded;
     std::vector<int> reference, column;
     std::vector<std::int16_t> reference16;
-    std::vector<const gray8*> positions;
+    std::vector<const gray8*> positions, shifted;
 };
 
 /// The census transform one row at a time (so that a cost volume needs no full signature
@@ -151,8 +223,8 @@ public:
     /// Without `greater` the rows' `greater` signatures are not computed (left as they are): the
     /// binary census reads `less` only.
     census_rows(image_view<const gray8> src, const census_options& options, census_row_buffers& buffers,
-                bool greater = true)
-        : options_(options), b_(buffers), width_(src.width()), greater_(greater) {
+                bool greater = true, census_kernel kernel = best_census_kernel())
+        : options_(options), b_(buffers), width_(src.width()), greater_(greater), kernel_(kernel) {
         const int rx = options.radius_x, ry = options.radius_y;
         const int pw = src.width() + 2 * rx, ph = src.height() + 2 * ry;
         b_.padded.resize(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph));
@@ -198,20 +270,33 @@ public:
         }
         int start = 0;
 #if VIGIL_SIMD_X86
-        if constexpr (stereo_simd) {
+        if (kernel_ != census_kernel::portable) {
             b_.positions.clear();
             for (int j = 0; j <= 2 * ry; ++j)
                 for (int i = 0; i <= 2 * rx; ++i)
                     if (mean || i != rx || j != ry) b_.positions.push_back(pv.row_ptr(y + j) + i);
             for (int x = 0; x < w; ++x)  // window sums <= 64 * 255 fit 16 bits
                 b_.reference16[static_cast<std::size_t>(x)] = static_cast<std::int16_t>(reference[static_cast<std::size_t>(x)]);
-            start = w / 16 * 16;
+            const gray8* const* positions = b_.positions.data();
+            const int count = static_cast<int>(b_.positions.size()), scale16 = mean ? n : 0;
+            const gray8* centre = pv.row_ptr(y + ry) + rx;
+            if (kernel_ == census_kernel::avx2) {
+                start = w / 32 * 32;
+                if (greater_) census_row_avx2<true>(positions, count, centre, b_.reference16.data(), scale16, start, less, greater);
+                else census_row_avx2<false>(positions, count, centre, b_.reference16.data(), scale16, start, less, greater);
+            }
+            // SSE2 for the next 16 pixels (for the whole row with the SSE2 kernel)
+            std::vector<const gray8*>& shifted = b_.shifted;
+            shifted.resize(b_.positions.size());
+            for (std::size_t k = 0; k < shifted.size(); ++k) shifted[k] = positions[k] + start;
+            const int end = (w - start) / 16 * 16;
             if (greater_)
-                census_row_sse2<true>(b_.positions.data(), static_cast<int>(b_.positions.size()), pv.row_ptr(y + ry) + rx,
-                                      b_.reference16.data(), mean ? n : 0, start, less, greater);
+                census_row_sse2<true>(shifted.data(), count, centre + start, b_.reference16.data() + start, scale16, end,
+                                      less + start, greater + start);
             else
-                census_row_sse2<false>(b_.positions.data(), static_cast<int>(b_.positions.size()), pv.row_ptr(y + ry) + rx,
-                                       b_.reference16.data(), mean ? n : 0, start, less, greater);
+                census_row_sse2<false>(shifted.data(), count, centre + start, b_.reference16.data() + start, scale16, end,
+                                       less + start, greater + start);
+            start += end;
         }
 #endif
         // The rest of the row, one window position at a time: branch-free.
@@ -238,6 +323,7 @@ private:
     image_view<gray8> padded_;
     int width_;
     bool greater_;
+    census_kernel kernel_;
 };
 
 /// The buffers of census_cost_volume: both images' census_rows, one row of signatures of each
@@ -369,14 +455,6 @@ template <census_comparison Comparison>
 }
 #endif
 
-/// The census kernels: plain C++, SSE2, AVX2 (the signatures are computed with SSE2 for both
-/// SIMD kernels).
-enum class census_kernel { portable, sse2, avx2 };
-
-[[nodiscard]] inline census_kernel best_census_kernel() noexcept {
-    if (cpu_has_avx2()) return census_kernel::avx2;
-    return VIGIL_SIMD_X86 ? census_kernel::sse2 : census_kernel::portable;
-}
 
 /// census_costs with `kernel`.
 inline void census_costs_with(census_kernel kernel, std::uint64_t la, std::uint64_t ga, const std::uint64_t* rl,
@@ -431,7 +509,7 @@ inline void census_cost_volume_impl(image_view<const gray8> left, image_view<con
     require_census_kernel(kernel, "census_cost_volume");
     const int w = volume.width(), h = volume.height();
     const bool greater = options.comparison != census_comparison::binary;
-    census_rows left_rows(left, options, b.left, greater), right_rows(right, options, b.right, greater);
+    census_rows left_rows(left, options, b.left, greater, kernel), right_rows(right, options, b.right, greater, kernel);
     for (auto* v : {&b.ll, &b.lg, &b.sl, &b.sg, &b.rl, &b.rg}) v->resize(static_cast<std::size_t>(w));
     for (int y = 0; y < h; ++y) {
         left_rows.row(y, b.ll.data(), b.lg.data());

@@ -29,8 +29,8 @@ public:
     census_sgm_rows(image_view<const gray8> left, image_view<const gray8> right, const census_options& options,
                     cost_volume& volume, census_volume_buffers& b, census_kernel kernel)
         : b_(b), options_(options), volume_(volume), kernel_(kernel),
-          left_rows_(left, options, b.left, options.comparison != census_comparison::binary),
-          right_rows_(right, options, b.right, options.comparison != census_comparison::binary) {
+          left_rows_(left, options, b.left, options.comparison != census_comparison::binary, kernel),
+          right_rows_(right, options, b.right, options.comparison != census_comparison::binary, kernel) {
         for (auto* v : {&b.ll, &b.lg, &b.sl, &b.sg, &b.rl, &b.rg}) v->resize(static_cast<std::size_t>(volume.width()));
     }
 
