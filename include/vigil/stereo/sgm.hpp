@@ -137,7 +137,8 @@ template <class V, int Directions, sgm_sums Mode, bool Tail>
     }
     // Totals: padding above every real total (<= 8 (255 + max_sgm_penalty) < 65535), for first_minimum.
     if constexpr (Tail && Mode != sgm_sums::store) sum = V::tail(sum, count - i, 0xffff);
-    V::store_sum(sum_out + i, sum);
+    if constexpr (Mode == sgm_sums::store) V::stream_sum(sum_out + i, sum);  // read again a pass later
+    else V::store_sum(sum_out + i, sum);
 }
 
 /// Hirschmueller's recurrence (Sect. 3.7; Hirschmueller 2008, Eq. 13) at one pixel p for each
@@ -387,6 +388,9 @@ struct sgm_run {
         }
         std::uint16_t* sums = grown(b.sums, static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * padded);
         for (int y = 0; y < h; ++y) row_of<sgm_sums::store>(directions, y, true, y == 0, sums);
+#if VIGIL_SIMD_X86
+        _mm_sfence();  // the streamed sums are ordered before the second pass's loads
+#endif
         for (int y = h - 1; y >= 0; --y) {
             row_of<sgm_sums::total>(directions, y, false, y == h - 1, sums);
             select(y);

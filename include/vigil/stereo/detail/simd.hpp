@@ -60,6 +60,9 @@ struct sgm_lanes1 {
     static void store(std::int16_t* p, sgm_lanes1 a) noexcept { p[0] = static_cast<std::int16_t>(a.v); }
     static sgm_lanes1 load_sum(const std::uint16_t* p) noexcept { return {p[0]}; }
     static void store_sum(std::uint16_t* p, sgm_lanes1 a) noexcept { p[0] = static_cast<std::uint16_t>(a.v); }
+    /// store_sum to a block aligned to the lanes that is not read again soon (the first pass's
+    /// sums): the vector forms write around the caches (no read of the line before the write).
+    static void stream_sum(std::uint16_t* p, sgm_lanes1 a) noexcept { p[0] = static_cast<std::uint16_t>(a.v); }
     static sgm_lanes1 add(sgm_lanes1 a, sgm_lanes1 b) noexcept { return {a.v + b.v}; }
     static sgm_lanes1 sub(sgm_lanes1 a, sgm_lanes1 b) noexcept { return {a.v - b.v}; }
     static sgm_lanes1 min(sgm_lanes1 a, sgm_lanes1 b) noexcept { return {a.v < b.v ? a.v : b.v}; }
@@ -91,6 +94,7 @@ struct sgm_lanes8 {
         return {_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))};
     }
     static void store_sum(std::uint16_t* p, sgm_lanes8 a) noexcept { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), a.v); }
+    static void stream_sum(std::uint16_t* p, sgm_lanes8 a) noexcept { _mm_stream_si128(reinterpret_cast<__m128i*>(p), a.v); }
     static sgm_lanes8 add(sgm_lanes8 a, sgm_lanes8 b) noexcept { return {_mm_add_epi16(a.v, b.v)}; }
     static sgm_lanes8 sub(sgm_lanes8 a, sgm_lanes8 b) noexcept { return {_mm_sub_epi16(a.v, b.v)}; }
     static sgm_lanes8 min(sgm_lanes8 a, sgm_lanes8 b) noexcept { return {_mm_min_epi16(a.v, b.v)}; }
@@ -141,6 +145,9 @@ struct sgm_lanes16 {
     }
     [[VIGIL_TARGET_AVX2]] static void store_sum(std::uint16_t* p, sgm_lanes16 a) noexcept {
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), a.v);
+    }
+    [[VIGIL_TARGET_AVX2]] static void stream_sum(std::uint16_t* p, sgm_lanes16 a) noexcept {
+        _mm256_stream_si256(reinterpret_cast<__m256i*>(p), a.v);
     }
     [[VIGIL_TARGET_AVX2]] static sgm_lanes16 add(sgm_lanes16 a, sgm_lanes16 b) noexcept { return {_mm256_add_epi16(a.v, b.v)}; }
     [[VIGIL_TARGET_AVX2]] static sgm_lanes16 sub(sgm_lanes16 a, sgm_lanes16 b) noexcept { return {_mm256_sub_epi16(a.v, b.v)}; }
