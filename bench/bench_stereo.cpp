@@ -14,7 +14,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -255,7 +257,8 @@ void once(const stereo_case& c, const std::string& which) {
     if (which == "vigil8" || which == "vigil4") {
         sgm_options o;
         o.paths = which == "vigil8" ? 8 : 4;
-        d = semi_global_matching(census_cost_volume(c.left_view(), c.right_view(), {0, c.disparities}), o);
+        census_sgm_matcher matcher(census_options{}, o);
+        d = image<float>(matcher.match(c.left_view(), c.right_view(), {0, c.disparities}));
     } else if (which == "hh" || which == "sgbm") {
         cv::Mat d16;
         make_sgbm(c.disparities, which == "hh" ? cv::StereoSGBM::MODE_HH : cv::StereoSGBM::MODE_SGBM)
@@ -264,7 +267,17 @@ void once(const stereo_case& c, const std::string& which) {
     } else {
         return;
     }
-    std::printf("%s: %s, disparity at the centre %.2f\n", c.name.c_str(), which.c_str(), d(d.width() / 2, d.height() / 2));
+    // FNV-1a over the bits of the map: equal across builds (-O2, -O3, -march=native,
+    // -ffp-contract=fast) when the maps are bit-identical.
+    std::uint64_t hash = 14695981039346656037ull;
+    for (int y = 0; y < d.height(); ++y)
+        for (int x = 0; x < d.width(); ++x) {
+            std::uint32_t bits = 0;
+            std::memcpy(&bits, &d(x, y), sizeof bits);
+            hash = (hash ^ bits) * 1099511628211ull;
+        }
+    std::printf("%s: %s, disparity at the centre %.2f, map hash %016llx\n", c.name.c_str(), which.c_str(),
+                d(d.width() / 2, d.height() / 2), static_cast<unsigned long long>(hash));
 }
 
 }  // namespace
