@@ -10,7 +10,7 @@ target_link_libraries(vigil_catch_main PUBLIC Catch2::Catch2 vigil_program)
 # tests/allocation is not a layer but a program of its own in the same way: its global operator
 # new counts allocations (counting_new.hpp), for the "no allocation per frame" tests.
 file(GLOB VIGIL_TEST_LAYERS LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
-set(VIGIL_NOT_LAYERS static header consumer support compile_fail fuzz noexcept alloc)
+set(VIGIL_NOT_LAYERS static header consumer support compile_fail fuzz noexcept)
 foreach(layer IN LISTS VIGIL_TEST_LAYERS)
   if(NOT IS_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/${layer}" OR layer IN_LIST VIGIL_NOT_LAYERS)
     continue()
@@ -24,17 +24,6 @@ foreach(layer IN LISTS VIGIL_TEST_LAYERS)
   target_include_directories(vigil_test_${layer} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/support")
   add_test(NAME ${layer} COMMAND vigil_test_${layer})
   set_tests_properties(${layer} PROPERTIES TIMEOUT 1800)
-endforeach()
-
-# tests/alloc: allocation counts, one program per file (each replaces the global operator new to
-# count, which must not leak into the other tests): tests/alloc/<name>.cpp is
-# vigil_test_alloc_<name>, CTest alloc_<name>. A new file is picked up without editing this one.
-file(GLOB VIGIL_ALLOC_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/alloc/*.cpp")
-foreach(source IN LISTS VIGIL_ALLOC_TESTS)
-  get_filename_component(name "${source}" NAME_WE)
-  add_executable(vigil_test_alloc_${name} "${source}")
-  target_link_libraries(vigil_test_alloc_${name} PRIVATE vigil_catch_main vigil_program)
-  add_test(NAME alloc_${name} COMMAND vigil_test_alloc_${name})
 endforeach()
 
 # tests/static: files of static_assert only. Building them is the test.
@@ -167,7 +156,7 @@ foreach(source IN LISTS VIGIL_FUZZ_TARGETS)
   endif()
 endforeach()
 
-# --- haar (issue 3): a cascade compiled into vigil_test_haar by tools/cascade_to_header ----------
+# --- haar (issue 3): a cascade compiled into vigil_test_haar by tools/cascade_to_header (and vigil_test_allocation) ----------
 # At build time the tool turns OpenCV's frontal face cascade into generated/vigil_test_cascade.hpp;
 # tests/haar/compiled_in.cpp includes it (VIGIL_HAVE_COMPILED_CASCADE) and checks that it equals
 # the loaded XML and detects the same. Skipped (the test prints SKIPPED) without tools or the XML.
@@ -180,9 +169,12 @@ if(TARGET vigil_test_haar AND VIGIL_TOOLS)
                        COMMAND cascade_to_header "${VIGIL_FRONTALFACE_XML}" "${vigil_cascade_header}" frontalface_default
                        DEPENDS cascade_to_header "${VIGIL_FRONTALFACE_XML}" VERBATIM)
     add_custom_target(vigil_test_cascade_header DEPENDS "${vigil_cascade_header}")
-    add_dependencies(vigil_test_haar vigil_test_cascade_header)
-    target_include_directories(vigil_test_haar PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
-    target_compile_definitions(vigil_test_haar PRIVATE VIGIL_HAVE_COMPILED_CASCADE=1
-                                                       VIGIL_COMPILED_CASCADE_XML="${VIGIL_FRONTALFACE_XML}")
+    # tests/allocation/haar.cpp: the same view, built without a heap
+    foreach(program vigil_test_haar vigil_test_allocation)
+      add_dependencies(${program} vigil_test_cascade_header)
+      target_include_directories(${program} PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+      target_compile_definitions(${program} PRIVATE VIGIL_HAVE_COMPILED_CASCADE=1
+                                                    VIGIL_COMPILED_CASCADE_XML="${VIGIL_FRONTALFACE_XML}")
+    endforeach()
   endif()
 endif()

@@ -7,6 +7,7 @@
 #include "vigil/stereo/census.hpp"
 #include "vigil/stereo/cost_volume.hpp"
 #include "vigil/stereo/disparity.hpp"
+#include "vigil/stereo/matcher.hpp"
 #include "vigil/stereo/scanline_dp.hpp"
 #include "vigil/stereo/sgm.hpp"
 #include "vigil/stereo/ssd.hpp"

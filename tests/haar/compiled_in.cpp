@@ -1,7 +1,8 @@
 // The cascade compiled into the binary by tools/cascade_to_header (generated at build time by the
 // block at the end of tests/CMakeLists.txt): a constexpr cascade_view over constexpr tables, a
-// cascade in ROM. It equals the loaded XML value for value, is built without a heap, and detects
-// exactly what the loaded cascade and OpenCV detect, on real images.
+// cascade in ROM. It equals the loaded XML value for value and detects
+// exactly what the loaded cascade and OpenCV detect, on real images (built without a heap:
+// tests/allocation/haar.cpp).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -18,8 +19,6 @@
 #include <opencv2/objdetect.hpp>
 #endif
 
-#include "heap_counter.hpp"  // this program's one definition of the counting operator new
-
 #if VIGIL_HAVE_COMPILED_CASCADE && VIGIL_HAVE_OPENCV
 namespace {
 
@@ -33,20 +32,15 @@ namespace compiled = vigil_cascades::frontalface_default;
 
 }  // namespace
 
-TEST_CASE("compiled-in cascade: a constexpr view equal to the loaded XML, built without a heap") {
+TEST_CASE("compiled-in cascade: a constexpr view equal to the loaded XML") {
     using namespace vigil;
     // A constant: the compiler built it, no code runs for it.
     static_assert(compiled::view.window == extent<int>{24, 24});
     static_assert(compiled::view.stages.size() == 25 && compiled::view.stump_based());
     static_assert(compiled::view.kind == feature_kind::haar && compiled::view.feature_count() == 2913);
 
-    using vigil_test::heap_allocations;
-    const long before = heap_allocations();
-    const cascade_view rom = view_of_tables();
-    CHECK(heap_allocations() - before == 0);
-    const long before_copy = heap_allocations();
-    const cascade copy = cascade_from_tables(rom);  // the owning copy allocates (the counter counts)
-    if (vigil_test::counting_heap) CHECK(heap_allocations() - before_copy > 0);
+    const cascade_view rom = view_of_tables();  // without a heap: tests/allocation/haar.cpp
+    const cascade copy = cascade_from_tables(rom);
 
     const cascade loaded = load_cascade(VIGIL_COMPILED_CASCADE_XML);
     CHECK(rom == compiled::view);
