@@ -1,18 +1,27 @@
-// Speed of vigil::detect against cv::CascadeClassifier::detectMultiScale (OpenCV 4.6), same
-// process, same decoded grey image, outputs compared: frontal face default on VGA at scale
-// factors 1.1 / 1.2 and minimum sizes 24 / 80, LBP frontal face improved on VGA, the eye cascade
-// on a 200x200 face crop. Single-threaded both (cv::setNumThreads(1)), then vigil on 2 threads
-// against OpenCV's default threads. Prints the median of repeated runs and the ratio.
+// Speed of vigil's cascade detection against cv::CascadeClassifier::detectMultiScale (OpenCV 4.6)
+// on bench/harness.hpp: same process, same decoded grey image, thread CPU time, interleaved batches
+// of equal duration, outputs compared (boxes and neighbour counts, sorted). One thread on both sides
+// (cv::setNumThreads(1), detect_params::threads = 1).
 //
-//   bench_cascade [repeats=15] [photo]
+// Cases: frontal face default (SF 1.1 and 1.2), alt2 (a tree cascade: two nodes a tree), LBP
+// frontal face improved on the VGA resize of a photo; the eye cascade on a 200x200 face crop;
+// cars.xml on a 640x360 highway frame. Each vigil contender is one of
+//   detect AVX2 / detect portable       the free function vigil::detect (a fresh workspace a call)
+//   detector AVX2 / detector portable   one vigil::detector kept across the calls (a video loop)
+// with `portable` the path of detect_params::simd = false (the eight-lane scanner in the
+// baseline instruction set, detail/scan_portable.hpp). --fresh adds one call per new process.
+//
+//   bench_cascade [--case NAME] [--fresh] [--batches N] [--batch-seconds S] [photo]
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
 #include <vigil/haar.hpp>
+
+#include "harness.hpp"
 
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/core/utility.hpp>
@@ -39,96 +48,112 @@ boxes sorted(const std::vector<vigil::detection>& d) {
     return out;
 }
 
-template <class F>
-double median_ms(int repeats, F&& f) {
-    std::vector<double> t;
-    for (int i = 0; i < repeats; ++i) {
-        const auto a = std::chrono::steady_clock::now();
-        f();
-        t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
-    }
-    std::sort(t.begin(), t.end());
-    return t[t.size() / 2];
+/// A 200x200 crop around the largest face OpenCV's default cascade finds (ties: the top-left one;
+/// not the last found, whose place in OpenCV's list changes with its threads).
+cv::Mat face_crop(const cv::Mat& vga, const std::string& haar) {
+    cv::CascadeClassifier face(haar + "haarcascade_frontalface_default.xml");
+    std::vector<cv::Rect> f;
+    face.detectMultiScale(vga, f, 1.1, 3, 0, cv::Size(60, 60));
+    cv::Rect best;
+    for (const auto& r : f)
+        if (r.width >= 60 && std::make_tuple(r.area(), -r.y, -r.x) > std::make_tuple(best.area(), -best.y, -best.x)) best = r;
+    if (best.area() == 0) best = cv::Rect(220, 140, 200, 200);
+    const int cx = std::clamp(best.x + best.width / 2 - 100, 0, vga.cols - 200);
+    const int cy = std::clamp(best.y + best.height / 2 - 100, 0, vga.rows - 200);
+    cv::Mat crop;
+    cv::resize(vga(cv::Rect(cx, cy, std::min(200, best.width + 40), std::min(200, best.height + 40))), crop, cv::Size(200, 200));
+    return crop;
 }
 
-struct bench_case {
-    const char* name;
-    const char* cascade;
+/// Everything a case's contenders share; built once per case (and once in each fresh process).
+struct setup {
+    cv::CascadeClassifier theirs;
+    vigil::cascade ours;
     cv::Mat image;
-    double scale_factor;
-    int min_size;
+    vigil::image_view<const vigil::gray8> view;
+    double scale_factor = 1.1;
+    int min_size = 24;
+    std::vector<cv::Rect> cv_boxes;
+    std::vector<int> cv_neighbours;
+    std::array<std::vector<vigil::detection>, 4> found;
+    std::vector<vigil::detector> detectors;  // AVX2, portable: each keeps its own workspace
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
+    vigil_bench::harness h(argc, argv, "bench_cascade: vigil::detect / vigil::detector vs cv::CascadeClassifier::detectMultiScale, 1 thread");
     const std::string data = VIGIL_DATA_DEFAULT;
-    const std::string photo = argc > 2 ? argv[2] : vigil_test::cascade_photo_path(data);
-    const cv::Mat vga = vigil_test::vga_grey(photo);
-    if (vga.empty()) return 0;
-    // A 200x200 crop around the largest face OpenCV finds, for the eye cascade.
-    cv::Mat crop;
-    {
-        cv::CascadeClassifier face(data + "/opencv_cascades/haarcascades/haarcascade_frontalface_default.xml");
-        std::vector<cv::Rect> f;
-        face.detectMultiScale(vga, f, 1.1, 3, 0, cv::Size(60, 60));
-        // The largest (ties: the top-left one), not the last found: OpenCV's threads order the list
-        // differently from run to run, and the eye case then measured another crop.
-        cv::Rect best;
-        for (const auto& r : f)
-            if (r.width >= 60 && std::make_tuple(r.area(), -r.y, -r.x) > std::make_tuple(best.area(), -best.y, -best.x)) best = r;
-        if (best.area() == 0) best = cv::Rect(220, 140, 200, 200);
-        const int cx = std::clamp(best.x + best.width / 2 - 100, 0, vga.cols - 200);
-        const int cy = std::clamp(best.y + best.height / 2 - 100, 0, vga.rows - 200);
-        cv::resize(vga(cv::Rect(cx, cy, std::min(200, best.width + 40), std::min(200, best.height + 40))), crop, cv::Size(200, 200));
-    }
+    const std::string photo = h.arguments().empty() ? vigil_test::cascade_photo_path(data) : h.arguments().front();
     const std::string haar = data + "/opencv_cascades/haarcascades/";
     const std::string lbp = data + "/opencv_cascades/lbpcascades/";
-    const std::vector<bench_case> cases = {
-        {"face default VGA sf1.1 min24", "haarcascade_frontalface_default.xml", vga, 1.1, 24},
-        {"face default VGA sf1.2 min24", "haarcascade_frontalface_default.xml", vga, 1.2, 24},
-        {"face default VGA sf1.1 min80", "haarcascade_frontalface_default.xml", vga, 1.1, 80},
-        {"face default VGA sf1.2 min80", "haarcascade_frontalface_default.xml", vga, 1.2, 80},
-        {"LBP improved VGA sf1.1 min45", "lbpcascade_frontalface_improved.xml", vga, 1.1, 45},
-        {"eye 200x200 crop sf1.1 min20", "haarcascade_eye.xml", crop, 1.1, 20},
+    cv::setNumThreads(1);
+
+    struct spec {
+        const char* name;
+        std::string cascade;
+        int image;  // 0: the VGA photo, 1: the face crop, 2: the highway frame
+        double scale_factor;
+        int min_size;
     };
-    std::printf("image %s resized to 640x480; median of %d runs\n", photo.c_str(), repeats);
-    std::printf("%-32s %10s %10s %7s %10s %10s %7s  %s\n", "case", "cv 1thr ms", "vigil 1thr", "ratio", "cv dflt ms",
-                "vigil 2thr", "ratio", "output");
-    bool all_same = true;
-    for (const auto& bc : cases) {
-        const std::string path = (std::string(bc.cascade).rfind("lbp", 0) == 0 ? lbp : haar) + bc.cascade;
-        cv::CascadeClassifier theirs(path);
-        const vigil::cascade ours = vigil::load_cascade(path);
-        const vigil::image_view<const vigil::gray8> view(bc.image.data, bc.image.cols, bc.image.rows,
-                                                         vigil::byte_stride(bc.image.step));
-        vigil::detect_params p;
-        p.scale_factor = bc.scale_factor;
-        p.min_neighbors = 3;
-        p.min_size = {bc.min_size, bc.min_size};
-        std::vector<cv::Rect> r;
-        std::vector<int> n;
-        std::vector<vigil::detection> d;
-        const auto run_cv = [&] { theirs.detectMultiScale(bc.image, r, n, bc.scale_factor, 3, 0, cv::Size(bc.min_size, bc.min_size)); };
-        const auto run_ours = [&] { d = vigil::detect(ours, view, p); };
-        cv::setNumThreads(1);
-        p.threads = 1;
-        run_cv(), run_ours();  // warm up
-        const double cv1 = median_ms(repeats, run_cv);
-        const double us1 = median_ms(repeats, run_ours);
-        const bool same1 = sorted(r, n) == sorted(d);
-        cv::setNumThreads(-1);
-        p.threads = 2;
-        const double cvn = median_ms(repeats, run_cv);
-        const double us2 = median_ms(repeats, run_ours);
-        const bool same2 = sorted(r, n) == sorted(d);
-        all_same = all_same && same1 && same2;
-        std::printf("%-32s %10.2f %10.2f %6.2fx %10.2f %10.2f %6.2fx  %zu boxes %s\n", bc.name, cv1, us1, cv1 / us1, cvn, us2,
-                    cvn / us2, d.size(), same1 && same2 ? "identical" : "DIFFERENT");
-    }
-    std::printf("%s\n", all_same ? "all outputs identical" : "OUTPUTS DIFFER");
-    return all_same ? 0 : 1;
+    const std::vector<spec> specs = {
+        {"face default VGA sf1.1 min24", haar + "haarcascade_frontalface_default.xml", 0, 1.1, 24},
+        {"face default VGA sf1.2 min24", haar + "haarcascade_frontalface_default.xml", 0, 1.2, 24},
+        {"face alt2 (trees) VGA sf1.1 min24", haar + "haarcascade_frontalface_alt2.xml", 0, 1.1, 24},
+        {"eye 200x200 crop sf1.1 min20", haar + "haarcascade_eye.xml", 1, 1.1, 20},
+        {"LBP improved VGA sf1.1 min45", lbp + "lbpcascade_frontalface_improved.xml", 0, 1.1, 45},
+        {"cars.xml highway 640x360 sf1.1", data + "/vehicle_cascade_cars_xml/cars.xml", 2, 1.1, 0},
+    };
+    for (const spec& sp : specs)
+        h.add(sp.name, [&, sp] {
+            vigil_bench::bench_case c;
+            auto s = std::make_shared<setup>();
+            const cv::Mat vga = vigil_test::vga_grey(photo);
+            if (sp.image == 0) s->image = vga;
+            else if (sp.image == 1) s->image = face_crop(vga, haar);
+            else {
+                const cv::Mat road = cv::imread(data + "/udacity_highway_rear/test1.jpg", cv::IMREAD_GRAYSCALE);
+                if (!road.empty()) cv::resize(road, s->image, cv::Size(640, 360), 0, 0, cv::INTER_LINEAR);
+            }
+            if (s->image.empty() || !s->theirs.load(sp.cascade)) {
+                c.note = "SKIPPED: missing input";
+                return c;
+            }
+            s->ours = vigil::load_cascade(sp.cascade);
+            s->view = {s->image.data, s->image.cols, s->image.rows, vigil::byte_stride(s->image.step)};
+            s->scale_factor = sp.scale_factor;
+            s->min_size = sp.min_size;
+            s->detectors.emplace_back(s->ours);
+            s->detectors.emplace_back(s->ours);
+            const auto params = [s](bool simd) {
+                vigil::detect_params p;
+                p.scale_factor = s->scale_factor;
+                p.min_neighbors = 3;
+                p.min_size = {s->min_size, s->min_size};
+                p.threads = 1;
+                p.simd = simd;
+                return p;
+            };
+            c.peer = {"OpenCV", [s] {
+                          s->theirs.detectMultiScale(s->image, s->cv_boxes, s->cv_neighbours, s->scale_factor, 3, 0,
+                                                     cv::Size(s->min_size, s->min_size));
+                      }};
+            const vigil::detect_params avx2 = params(true), portable = params(false);
+            c.ours = {
+                {"detect AVX2", [s, avx2] { s->found[0] = vigil::detect(s->ours, s->view, avx2); }},
+                {"detector AVX2", [s, avx2] { s->detectors[0].detect(s->view, avx2, s->found[1]); }},
+                {"detect portable", [s, portable] { s->found[2] = vigil::detect(s->ours, s->view, portable); }},
+                {"detector portable", [s, portable] { s->detectors[1].detect(s->view, portable, s->found[3]); }},
+            };
+            c.outputs = [s] {
+                const boxes truth = sorted(s->cv_boxes, s->cv_neighbours);
+                for (const auto& f : s->found)
+                    if (sorted(f) != truth) return std::string("DIFFERENT");
+                return "identical, " + std::to_string(truth.size()) + " boxes";
+            };
+            return c;
+        });
+    return h.finish();
 }
 #else
 int main() {

@@ -2,7 +2,10 @@
 // (as bench_cascade makes it), one cascade, one thread, MNN 3. Wall clocks on a shared machine
 // are noisy; callgrind's instruction count of the call is the stable figure of the engine's speed.
 //
-//   detect_once <cascade.xml> [scale_factor=1.1] [min_size=24] [path=simd|scalar|opencv] [photo]
+//   detect_once <cascade.xml> [scale_factor=1.1] [min_size=24] [path] [photo]
+// path: simd (AVX2 where the CPU has it), portable (detect_params::simd = false; `scalar` is
+// the old name), detector (a vigil::detector called twice: the second call is the steady state of
+// a video loop; toggle-collect 'vigil::*::detector::detect(*' counts both), opencv.
 //   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='vigil::*::detect(*'
 //       build/bench/detect_once haarcascade_frontalface_default.xml 1.2 24 simd
 // (path=opencv runs cv::CascadeClassifier::detectMultiScale instead: toggle-collect
@@ -23,7 +26,7 @@
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: detect_once <cascade.xml> [scale_factor] [min_size] [simd|scalar|opencv] [photo]\n");
+        std::fprintf(stderr, "usage: detect_once <cascade.xml> [scale_factor] [min_size] [simd|portable|detector|opencv] [photo]\n");
         return 2;
     }
     const std::string data = VIGIL_DATA_DEFAULT;
@@ -45,10 +48,17 @@ int main(int argc, char** argv) {
         p.scale_factor = scale_factor;
         p.min_neighbors = 3;
         p.min_size = {min_size, min_size};
-        p.simd = path != "scalar";
+        p.simd = path != "scalar" && path != "portable";
         const vigil::image_view<const vigil::gray8> view(vga.data, vga.cols, vga.rows, vigil::byte_stride(vga.step));
-        for (const vigil::detection& d : vigil::detect(ours, view, p))
-            boxes.emplace_back(d.box.x, d.box.y, d.box.width, d.box.height);
+        std::vector<vigil::detection> found;
+        if (path == "detector") {
+            vigil::detector d(ours);
+            d.detect(view, p, found);
+            d.detect(view, p, found);
+        } else {
+            found = vigil::detect(ours, view, p);
+        }
+        for (const vigil::detection& d : found) boxes.emplace_back(d.box.x, d.box.y, d.box.width, d.box.height);
     }
     for (const cv::Rect& r : boxes) std::printf("%d %d %d %d\n", r.x, r.y, r.width, r.height);
     return 0;

@@ -11,6 +11,7 @@
 #include <new>
 #include <vigil/haar.hpp>
 
+#include "heap_count.hpp"
 #include "test_data.hpp"
 #if VIGIL_HAVE_COMPILED_CASCADE
 #include "vigil_test_cascade.hpp"
@@ -20,32 +21,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/objdetect.hpp>
 #endif
-
-// Every heap allocation of the test program is counted here: the replaceable global operator new
-// in all its forms, the matching deletes with them (so that no sanitizer runtime pairs one of
-// ours with one of its own). Not inlined: g++ would otherwise see free() applied to what it takes
-// for the built-in operator new (-Wmismatched-new-delete).
-namespace {
-std::atomic<long> heap_allocations{0};
-void* counted_malloc(std::size_t size) noexcept {
-    ++heap_allocations;
-    return std::malloc(size == 0 ? 1 : size);
-}
-void* counted_or_throw(std::size_t size) {
-    if (void* p = counted_malloc(size)) return p;
-    throw std::bad_alloc();
-}
-}  // namespace
-[[gnu::noinline]] void* operator new(std::size_t size) { return counted_or_throw(size); }
-[[gnu::noinline]] void* operator new[](std::size_t size) { return counted_or_throw(size); }
-[[gnu::noinline]] void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return counted_malloc(size); }
-[[gnu::noinline]] void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return counted_malloc(size); }
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 #if VIGIL_HAVE_COMPILED_CASCADE && VIGIL_HAVE_OPENCV
 namespace {
@@ -67,12 +42,12 @@ TEST_CASE("compiled-in cascade: a constexpr view equal to the loaded XML, built 
     static_assert(compiled::view.stages.size() == 25 && compiled::view.stump_based());
     static_assert(compiled::view.kind == feature_kind::haar && compiled::view.feature_count() == 2913);
 
-    const long before = heap_allocations;
+    const long before = vigil_test::heap_allocations();
     const cascade_view rom = view_of_tables();
-    CHECK(heap_allocations - before == 0);
-    const long before_copy = heap_allocations;
+    CHECK(vigil_test::heap_allocations() - before == 0);
+    const long before_copy = vigil_test::heap_allocations();
     const cascade copy = cascade_from_tables(rom);  // the owning copy allocates (the counter counts)
-    CHECK(heap_allocations - before_copy > 0);
+    CHECK(vigil_test::heap_allocations() - before_copy > 0);
 
     const cascade loaded = load_cascade(VIGIL_COMPILED_CASCADE_XML);
     CHECK(rom == compiled::view);

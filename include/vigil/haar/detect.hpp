@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -30,6 +31,7 @@
 #include "vigil/core/resize.hpp"
 #include "vigil/haar/cascade.hpp"
 #include "vigil/haar/detail/scan_avx2.hpp"
+#include "vigil/haar/detail/scan_portable.hpp"
 #include "vigil/haar/feature.hpp"
 #include "vigil/haar/group.hpp"
 
@@ -64,6 +66,53 @@ struct window_result {
     double stage_sum = 0;
 };
 
+namespace detail::cascade_engine {
+struct workspace;  // what a detector keeps between calls (defined with the engine below)
+struct workspace_deleter {
+    VIGIL_ENGINE void operator()(workspace* w) const noexcept;
+};
+}  // namespace detail::cascade_engine
+
+/// A cascade with the memory its detection needs, for a stream of frames (a video loop): the
+/// cascade compiled for the planes' row stride (compiled again only when a frame needs a larger
+/// stride or plane), the pyramid levels, the scaled image, the integral planes, the raw windows and
+/// the grouping scratch are kept between calls and grow only when a frame is larger than any
+/// before, so that with `threads` 1 a loop over frames of one size allocates nothing after the
+/// first (DESIGN.md, "No allocation per frame"). The results are those of the free function
+/// `detect` and never depend on the calls before. With `threads` > 1 each call starts and joins
+/// its worker threads (std::thread, which allocates); the planes of the workers are kept.
+///
+/// The detector views its cascade (a `cascade`, or a `cascade_view` of tables in ROM), which must
+/// outlive it unchanged; one detector serves one caller at a time (one per stream or thread).
+/// Copying a detector copies the view and starts with an empty workspace.
+class detector {
+public:
+    explicit detector(const cascade_view& c) noexcept : cascade_(c) {}
+    detector(cascade&&) = delete;  // a temporary cascade would not outlive the detector
+    detector(const detector& other) noexcept : cascade_(other.cascade_) {}
+    detector& operator=(const detector& other) noexcept {
+        if (this != &other) cascade_ = other.cascade_, work_.reset();
+        return *this;
+    }
+    detector(detector&&) noexcept = default;
+    detector& operator=(detector&&) noexcept = default;
+    ~detector() = default;
+
+    /// Detects into `out` (cleared first, its capacity kept): what vigil::detect returns.
+    VIGIL_ENGINE void detect(image_view<const gray8> image, const detect_params& params, std::vector<detection>& out);
+    /// The same, returning a new list.
+    [[nodiscard]] std::vector<detection> detect(image_view<const gray8> image, const detect_params& params = {}) {
+        std::vector<detection> out;
+        detect(image, params, out);
+        return out;
+    }
+    [[nodiscard]] const cascade_view& source() const noexcept { return cascade_; }
+
+private:
+    cascade_view cascade_;
+    std::unique_ptr<detail::cascade_engine::workspace, detail::cascade_engine::workspace_deleter> work_;
+};
+
 // The entry points (documented at their definitions): inline and defined below header-only; with
 // VIGIL_SEPARATE_COMPILATION only declared here and compiled once (docs/building.md).
 [[nodiscard]] VIGIL_ENGINE std::vector<detection> detect(const cascade_view& c, image_view<const gray8> image,
@@ -86,10 +135,11 @@ struct level {
 };
 
 /// OpenCV 4.6's pyramid: factor multiplied in double, stored as float; window sizes rounded.
-inline std::vector<level> pyramid(extent<int> win, extent<int> image, const detect_params& p) {
+/// Into `levels` (cleared first, its capacity kept).
+inline void pyramid(extent<int> win, extent<int> image, const detect_params& p, std::vector<level>& levels) {
     extent<int> max_size = p.max_size;
     if (max_size.width == 0 || max_size.height == 0) max_size = image;
-    std::vector<level> levels;
+    levels.clear();
     for (double factor = 1;; factor *= p.scale_factor) {
         const extent<int> w{round_double(win.width * factor), round_double(win.height * factor)};
         if (w.width > max_size.width || w.height > max_size.height || w.width > image.width || w.height > image.height) break;
@@ -103,7 +153,13 @@ inline std::vector<level> pyramid(extent<int> win, extent<int> image, const dete
         levels.push_back(l);
         if (levels.size() > 100000) fail("detect: scale_factor too close to 1, more than 100000 pyramid levels");
     }
-    return levels;
+}
+
+/// Resizes `v` to at least n elements; never shrinks it (so that a smaller level or frame neither
+/// frees nor, growing back, zero-fills what the larger one used).
+template <class T>
+void grow(std::vector<T>& v, std::size_t n) {
+    if (v.size() < n) v.resize(n);
 }
 
 // Integral planes of one pyramid level, all with the same row stride: the upright sum, the squared
@@ -135,13 +191,28 @@ struct lbp_stump {
     std::uint32_t subset[8]{};
     double left = 0, right = 0;
 };
+// A node of a tree cascade with its feature inline; left and right as in tree_node (> 0: the next
+// node of the tree, <= 0: minus the leaf).
+struct haar_node {
+    rect_offsets f;
+    float threshold = 0;
+    std::int32_t left = 0, right = 0;
+};
+struct lbp_node {
+    lbp_offsets f;
+    std::uint32_t subset[8]{};
+    std::int32_t left = 0, right = 0;
+};
 
-/// What the stump scanners read, in one plane layout: the corners of the variance window (shrunk
-/// by one pixel) in the sum and squared-sum planes, and every stump with its feature inline.
-struct stump_table {
+/// What the scanners read, in one plane layout: the corners of the variance window (shrunk by one
+/// pixel) in the sum and squared-sum planes, and every stump (stump cascades, one per tree) or
+/// every node (tree cascades, in the cascade's node order) with its feature inline.
+struct node_table {
     std::int32_t norm[4]{}, norm_sq[4]{};
     std::vector<haar_stump> haar;
     std::vector<lbp_stump> lbp;
+    std::vector<haar_node> haar_nodes;
+    std::vector<lbp_node> lbp_nodes;
 };
 
 /// The cascade with every feature turned into offsets for one row stride.
@@ -153,11 +224,16 @@ struct program {
     std::vector<rect_offsets> haar;  // per feature, for tree cascades
     std::vector<lbp_offsets> lbp;
     std::vector<double> stage_threshold;
-    stump_table plain;  // offsets into the planes
-    // For the SIMD scanner at step 2: the same offsets into the planes split by column parity
+    std::vector<double> leaves;  // the leaf values as the stage sums add them (tree cascades)
+    // Whether the eight-lane scanners run this cascade: stumps, or trees whose branches all lead to
+    // a later node of the tree (OpenCV's node order, which every cascade file has), so that one
+    // pass over the nodes in order moves every lane from its root to its leaf.
+    bool lanes = false;
+    node_table plain;  // offsets into the planes
+    // For the eight-lane scanners at step 2: the same offsets into the planes split by column parity
     // (even entries, then odd ones: `split_half` entries each), so that the windows x, x + 2, ...,
     // x + 14 read eight consecutive entries.
-    stump_table split;
+    node_table split;
     std::ptrdiff_t buffer = 0, split_half = 0;
 };
 
@@ -212,6 +288,9 @@ inline program compile(const cascade_view& c, std::ptrdiff_t stride, std::ptrdif
                 p.plain.haar.push_back({p.haar[static_cast<std::size_t>(node.feature)], node.threshold,
                                         static_cast<double>(c.leaves[leaf]), static_cast<double>(c.leaves[leaf + 1])});
             }
+        else
+            for (const tree_node& n : c.nodes)
+                p.plain.haar_nodes.push_back({p.haar[static_cast<std::size_t>(n.feature)], n.threshold, n.left, n.right});
     } else {
         for (const auto& f : c.lbp_features) {
             lbp_offsets r;
@@ -219,18 +298,40 @@ inline program compile(const cascade_view& c, std::ptrdiff_t stride, std::ptrdif
                 for (int i = 0; i < 4; ++i) r.o[j * 4 + i] = at(f.block.x + i * f.block.width, f.block.y + j * f.block.height);
             p.lbp.push_back(r);
         }
+        // The node's subset, 8 words (256 codes; words past the cascade's subset_words stay 0).
+        const auto words = static_cast<std::size_t>(c.subset_words()), used = std::min<std::size_t>(words, 8);
+        const auto subset_of = [&c, words, used](std::size_t n, std::uint32_t* out) {
+            for (std::size_t k = 0; k < used; ++k) out[k] = static_cast<std::uint32_t>(c.subsets[n * words + k]);
+        };
         if (p.stumps)
             for (const weak_tree& t : c.trees) {
                 const auto n = static_cast<std::size_t>(t.first_node);
                 const auto leaf = static_cast<std::size_t>(t.first_leaf);
                 lbp_stump s;
                 s.f = p.lbp[static_cast<std::size_t>(c.nodes[n].feature)];
-                for (std::size_t k = 0; k < 8; ++k) s.subset[k] = static_cast<std::uint32_t>(c.subsets[n * 8 + k]);
+                subset_of(n, s.subset);
                 s.left = static_cast<double>(c.leaves[leaf]);
                 s.right = static_cast<double>(c.leaves[leaf + 1]);
                 p.plain.lbp.push_back(s);
             }
+        else
+            for (std::size_t n = 0; n < c.nodes.size(); ++n) {
+                lbp_node node;
+                node.f = p.lbp[static_cast<std::size_t>(c.nodes[n].feature)];
+                subset_of(n, node.subset);
+                node.left = c.nodes[n].left;
+                node.right = c.nodes[n].right;
+                p.plain.lbp_nodes.push_back(node);
+            }
     }
+    for (const float v : c.leaves) p.leaves.push_back(static_cast<double>(v));
+    p.lanes = true;
+    for (const weak_tree& t : c.trees)
+        for (int j = 0; j < t.node_count; ++j) {
+            const tree_node& n = c.nodes[static_cast<std::size_t>(t.first_node + j)];
+            for (const int branch : {n.left, n.right})
+                if (branch > 0 ? (branch <= j || branch >= t.node_count) : -branch > t.node_count) p.lanes = false;
+        }
     p.buffer = buffer_size(c, p.tilted, plane);
     p.split_half = p.buffer / 2;
     p.split = p.plain;
@@ -242,6 +343,11 @@ inline program compile(const cascade_view& c, std::ptrdiff_t stride, std::ptrdif
             for (auto& o : r) to_split(o);
     for (lbp_stump& st : p.split.lbp)
         for (auto& o : st.f.o) to_split(o);
+    for (haar_node& n : p.split.haar_nodes)
+        for (auto& r : n.f.o)
+            for (auto& o : r) to_split(o);
+    for (lbp_node& n : p.split.lbp_nodes)
+        for (auto& o : n.f.o) to_split(o);
     return p;
 }
 
@@ -255,6 +361,7 @@ struct one_window {
     const std::uint32_t* w;
     using floats = float;
     using doubles = double;
+    using ints = int;
     [[nodiscard]] std::uint32_t entry(std::int32_t o) const noexcept { return w[o]; }
 };
 [[nodiscard]] constexpr std::int32_t to_signed(std::uint32_t v) noexcept { return static_cast<std::int32_t>(v); }
@@ -333,25 +440,70 @@ template <class W>
     return t;
 }
 
-/// The sum of stage si of a stump cascade, its stumps from `first` in `table` (advanced past them).
+/// The sum of stage si of a stump cascade (its stumps are its trees, one each, in `table`).
 template <class W>
-[[nodiscard, gnu::always_inline]] inline auto stump_stage_sum(const program& p, const stump_table& table, std::size_t si,
-                                                              std::size_t& first, const W& at,
-                                                              const typename W::floats& nf) {
-    const int n = p.source.stages[si].tree_count;
-    const auto t = p.source.kind == feature_kind::haar ? haar_stump_sum(table.haar.data() + first, n, at, nf)
-                                                       : lbp_stump_sum(table.lbp.data() + first, n, at);
-    first += static_cast<std::size_t>(n);
+[[nodiscard, gnu::always_inline]] inline auto stump_stage_sum(const program& p, const node_table& table, std::size_t si,
+                                                              const W& at, const typename W::floats& nf) {
+    const cascade_stage& stage = p.source.stages[si];
+    const auto first = static_cast<std::size_t>(stage.first_tree);
+    return p.source.kind == feature_kind::haar ? haar_stump_sum(table.haar.data() + first, stage.tree_count, at, nf)
+                                               : lbp_stump_sum(table.lbp.data() + first, stage.tree_count, at);
+}
+
+/// A tree node's test at the window(s): left when the normalised Haar value is below the node's
+/// threshold, or when the LBP code is in the node's subset.
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto goes_left(const haar_node& n, const W& at, const typename W::floats& nf) {
+    return haar_feature_value(n.f.w, haar_boxes<W>{at, n.f.o}) * nf < n.threshold;
+}
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto goes_left(const lbp_node& n, const W& at, const typename W::floats&) {
+    return in_subset(lbp_feature_code(lbp_blocks<W>{at, n.f.o}), n.subset);
+}
+
+/// The sum of the trees [0, n) of `trees` for all lanes at once: each lane keeps the index of its
+/// node in the tree, every node is visited once in order (branches lead to later nodes,
+/// program::lanes) and evaluated when some lane is at it, the lanes there move to its left or
+/// right branch; at the end each lane's index is minus its leaf, whose value is added to the
+/// double sum as the one-window walk of run_trees adds it.
+template <class W, class Node>
+[[nodiscard, gnu::always_inline]] inline auto tree_sum(const Node* nodes, const weak_tree* trees, int n, const double* leaves,
+                                                       const W& at, const typename W::floats& nf) {
+    typename W::doubles t{};
+    for (int k = 0; k < n; ++k) {
+        const weak_tree& tree = trees[k];
+        const Node* node = nodes + tree.first_node;
+        typename W::ints index{};  // every lane at the root
+        for (int j = 0; j < tree.node_count; ++j) {
+            const auto here = index == j;
+            if (none(here)) continue;
+            index = select(here, select(goes_left(node[j], at, nf), node[j].left, node[j].right), index);
+        }
+        const double* leaf = leaves + tree.first_leaf;
+        auto value = select(index == 0, leaf[0], leaf[1]);
+        for (int j = 2; j <= tree.node_count; ++j) value = select(index == -j, leaf[j], value);
+        t = t + value;
+    }
     return t;
 }
 
-/// The stage loop of Fig. 4.17 for a stump cascade at one window, stages [si, end) with their
-/// stumps from `first`: returns the stage that rejects the window (its sum is below the stage
-/// threshold), or the stage count when all pass; `sum` receives the last stage sum.
-inline std::size_t run_stumps(const program& p, const one_window& at, float nf, std::size_t si, std::size_t first,
-                              double& sum) {
+/// The sum of stage si of a tree cascade whose nodes are in `table`.
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto tree_stage_sum(const program& p, const node_table& table, std::size_t si,
+                                                             const W& at, const typename W::floats& nf) {
+    const cascade_stage& stage = p.source.stages[si];
+    const weak_tree* trees = p.source.trees.data() + stage.first_tree;
+    return p.source.kind == feature_kind::haar
+               ? tree_sum(table.haar_nodes.data(), trees, stage.tree_count, p.leaves.data(), at, nf)
+               : tree_sum(table.lbp_nodes.data(), trees, stage.tree_count, p.leaves.data(), at, nf);
+}
+
+/// The stage loop of Fig. 4.17 for a stump cascade at one window, stages [si, end): returns the
+/// stage that rejects the window (its sum is below the stage threshold), or the stage count when
+/// all pass; `sum` receives the last stage sum.
+inline std::size_t run_stumps(const program& p, const one_window& at, float nf, std::size_t si, double& sum) {
     for (; si < p.source.stages.size(); ++si) {
-        sum = stump_stage_sum(p, p.plain, si, first, at, nf);
+        sum = stump_stage_sum(p, p.plain, si, at, nf);
         if (sum < p.stage_threshold[si]) return si;
     }
     return si;
@@ -360,7 +512,7 @@ inline std::size_t run_stumps(const program& p, const one_window& at, float nf, 
 /// The same for a tree cascade: each tree is walked from its root, going left when the node's
 /// test holds (normalised value below the threshold; LBP code in the node's subset), and adds the
 /// leaf it ends in.
-inline std::size_t run_trees(const program& p, const one_window& at, float nf, double& sum) {
+inline std::size_t run_trees(const program& p, const one_window& at, float nf, std::size_t first_stage, double& sum) {
     const cascade_view& c = p.source;
     const auto words = static_cast<std::size_t>(c.subset_words());
     const auto* subsets = reinterpret_cast<const std::uint32_t*>(c.subsets.data());  // may alias: int32 and uint32
@@ -370,7 +522,7 @@ inline std::size_t run_trees(const program& p, const one_window& at, float nf, d
             return haar_feature_value(p.haar[f].w, haar_boxes<one_window>{at, p.haar[f].o}) * nf < c.nodes[ni].threshold;
         return in_subset(lbp_feature_code(lbp_blocks<one_window>{at, p.lbp[f].o}), subsets + ni * words);
     };
-    for (std::size_t s = 0; s < c.stages.size(); ++s) {
+    for (std::size_t s = first_stage; s < c.stages.size(); ++s) {
         double t = 0;
         const auto& stage = c.stages[s];
         for (int k = 0; k < stage.tree_count; ++k) {
@@ -403,7 +555,7 @@ inline int run(const program& p, const std::uint32_t* w, double& sum, bool& vari
         }
         nf = factor;
     }
-    const std::size_t stage = p.stumps ? run_stumps(p, at, nf, 0, 0, sum) : run_trees(p, at, nf, sum);
+    const std::size_t stage = p.stumps ? run_stumps(p, at, nf, 0, sum) : run_trees(p, at, nf, 0, sum);
     return stage == p.source.stages.size() ? 1 : -static_cast<int>(stage);
 }
 
@@ -411,13 +563,13 @@ inline int run(const program& p, const std::uint32_t* w, double& sum, bool& vari
 /// of vigil/core/integral.hpp; with `split`, also the planes split by column parity.
 inline void prepare(const program& p, image_view<const gray8> image, const level& l, planes& buf, bool split = false) {
     const int w = l.size.width, h = l.size.height;
-    buf.scaled.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    grow(buf.scaled, static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
     const image_view<gray8> scaled(buf.scaled.data(), w, h);
     resize_linear_exact(image, scaled);
     buf.stride = p.stride;
     buf.plane = p.plane;
     // 64 entries of slack: the SIMD scanner loads up to 15 entries past the last window's corner.
-    buf.data.resize(static_cast<std::size_t>(p.buffer));
+    grow(buf.data, static_cast<std::size_t>(p.buffer));
     const auto plane = [&](std::ptrdiff_t k) {  // sum 0, squared sum 1, tilted sum 2
         return image_view<std::uint32_t>(buf.data.data() + k * p.plane, w + 1, h + 1, element_stride(p.stride));
     };
@@ -426,7 +578,7 @@ inline void prepare(const program& p, image_view<const gray8> image, const level
     else integral(source, plane(0));
     if (p.tilted) tilted_integral(source, plane(2));
     if (split) {
-        buf.split.resize(static_cast<std::size_t>(p.buffer));
+        grow(buf.split, static_cast<std::size_t>(p.buffer));
         // Only the rows this level uses, plus the scanner's slack, in every plane.
         const std::ptrdiff_t half = p.split_half, s = p.stride;
         const std::ptrdiff_t used = (h + 1) * s + 64;
@@ -468,36 +620,49 @@ inline void scan(const program& p, const planes& buf, const level& l, int y0, in
     }
 }
 
-#if VIGIL_SIMD_X86
-/// scan() for stump cascades, eight positions per step: the same templates over the eight lanes
-/// of detail/scan_avx2.hpp. OpenCV's skip rule (the position after a window rejected by stage 0
-/// is not evaluated) is resolved lane by lane after stage 0; later stages run while any lane
-/// lives, the last one or few lanes one by one (same arithmetic, less work).
-[[VIGIL_TARGET_AVX2]] inline void scan_avx2(const program& p, const planes& buf, const level& l, int y0, int y1, raw_list& out) {
-    using namespace avx2;
+/// The stage sum of stage si for the lanes `at`, stump or tree cascade.
+template <class W>
+[[nodiscard, gnu::always_inline]] inline auto stage_sum(const program& p, const node_table& table, std::size_t si, const W& at,
+                                                        const typename W::floats& nf) {
+    if (p.stumps) return stump_stage_sum(p, table, si, at, nf);
+    return tree_stage_sum(p, table, si, at, nf);
+}
+
+/// The stages [si, end) at one window, stump or tree cascade (run_stumps, run_trees).
+inline std::size_t run_from(const program& p, const one_window& at, float nf, std::size_t si, double& sum) {
+    return p.stumps ? run_stumps(p, at, nf, si, sum) : run_trees(p, at, nf, si, sum);
+}
+
+/// scan() for eight positions per step, on the lanes W (avx2::eight_windows,
+/// portable::eight_windows): the same templates as the one-window path, lane by lane. OpenCV's
+/// skip rule (the position after a window rejected by the first stage is not evaluated) is
+/// resolved lane by lane after stage 0; later stages run while any lane lives, the last lane on
+/// its own through the one-window path (same arithmetic, less work). always_inline: expanded
+/// inside the scanner that carries W's target (scan_avx2) before W's operations are inlined.
+template <class W>
+[[gnu::always_inline]] inline void scan_lanes(const program& p, const planes& buf, const level& l, raw_list& out) {
     const int step = l.step, width = l.working.width;
     const std::size_t stages = p.source.stages.size();
     const bool split = step == 2;
-    const stump_table& table = split ? p.split : p.plain;
+    const node_table& table = split ? p.split : p.plain;
     const std::uint32_t* base = split ? buf.split.data() : buf.data.data();
     double final_sum[8];
     float factors[8];
-    for (int y = y0; y < y1; y += step) {
+    for (int y = 0; y < l.working.height; y += step) {
         int x = 0;
         while (x < width) {
             const std::ptrdiff_t entry = y * p.stride + x;  // even when split (x and the stride are)
-            const eight_windows at{base + (split ? entry / 2 : entry)};
+            const W at{base + (split ? entry / 2 : entry)};
             const int count = std::min(8, (width - x + step - 1) / step);
             const unsigned valid = (1u << count) - 1u;
-            f32x8 nf{_mm256_set1_ps(1.f)};
+            typename W::floats nf = W::floats_of(1.f);
             unsigned var_ok = valid;
             if (p.source.kind == feature_kind::haar) {
                 const auto [factor, passed] = variance_normalisation(p, at, table.norm, table.norm_sq);
                 nf = factor;
                 var_ok = valid & passed;
             }
-            std::size_t first = 0;
-            f64x8 t = stump_stage_sum(p, table, 0, first, at, nf);
+            auto t = stage_sum(p, table, 0, at, nf);
             const unsigned rejected0 = t < p.stage_threshold[0];
             // OpenCV's order: a window rejected by stage 0 makes the next position skipped.
             unsigned alive = 0;
@@ -518,11 +683,11 @@ inline void scan(const program& p, const planes& buf, const level& l, int y0, in
                     for (int k = 0; k < count; ++k)
                         if (alive & (1u << k)) {
                             const one_window one{buf.data.data() + y * p.stride + x + k * step};
-                            if (run_stumps(p, one, factors[k], si, first, final_sum[k]) < stages) alive &= ~(1u << k);
+                            if (run_from(p, one, factors[k], si, final_sum[k]) < stages) alive &= ~(1u << k);
                         }
                     break;
                 }
-                t = stump_stage_sum(p, table, si, first, at, nf);
+                t = stage_sum(p, table, si, at, nf);
                 alive &= ~(t < p.stage_threshold[si]);
                 if (si + 1 == stages) store(t, final_sum);
             }
@@ -533,14 +698,40 @@ inline void scan(const program& p, const planes& buf, const level& l, int y0, in
         }
     }
 }
+
+#if VIGIL_SIMD_X86
+/// The eight-lane scanner on AVX2 (detail/scan_avx2.hpp).
+[[VIGIL_TARGET_AVX2]] inline void scan_avx2(const program& p, const planes& buf, const level& l, raw_list& out) {
+    scan_lanes<avx2::eight_windows>(p, buf, l, out);
+}
+#endif
+#if VIGIL_PORTABLE_LANES
+/// The eight-lane scanner in the baseline instruction set (detail/scan_portable.hpp).
+inline void scan_portable(const program& p, const planes& buf, const level& l, raw_list& out) {
+    scan_lanes<portable::eight_windows>(p, buf, l, out);
+}
 #endif
 
-/// The scanner for this level: the AVX2 one when `avx2` (a stump cascade on a CPU with AVX2).
-inline void scan_rows(const program& p, const planes& buf, const level& l, raw_list& out, bool avx2) {
+/// Which scanner runs: eight lanes on AVX2, eight lanes in portable vector code, or one window
+/// at a time (trees whose nodes are not in OpenCV's order; compilers without vector extensions).
+enum class scan_path { one_window, portable, avx2 };
+
+/// The scanner for a program: AVX2 where asked (`simd`) and the CPU has it, else the portable lanes.
+inline scan_path choose_path(const program& p, bool simd) {
+    if (!p.lanes) return scan_path::one_window;
+    if (simd && cpu_has_avx2()) return scan_path::avx2;
+    return VIGIL_PORTABLE_LANES ? scan_path::portable : scan_path::one_window;
+}
+
+/// Scans a prepared level with the chosen scanner.
+inline void scan_rows(const program& p, const planes& buf, const level& l, raw_list& out, scan_path path) {
 #if VIGIL_SIMD_X86
-    if (avx2) return scan_avx2(p, buf, l, 0, l.working.height, out);
+    if (path == scan_path::avx2) return scan_avx2(p, buf, l, out);
 #endif
-    (void)avx2;
+#if VIGIL_PORTABLE_LANES
+    if (path == scan_path::portable) return scan_portable(p, buf, l, out);
+#endif
+    (void)path;
     scan(p, buf, l, 0, l.working.height, out);
 }
 
@@ -559,59 +750,106 @@ inline image_view<const gray8> checked_input(const cascade_view& c, image_view<c
     return image;
 }
 
-/// All raw windows (before grouping) in OpenCV's single-threaded order: level by level, row by row.
-inline raw_list raw_windows(const cascade_view& c, image_view<const gray8> image, const detect_params& params) {
-    const std::vector<level> levels = pyramid(c.window, image.size(), params);
-    raw_list out;
-    if (levels.empty()) return out;
-    const std::ptrdiff_t stride = (levels.front().size.width + 2) & ~std::ptrdiff_t{1};  // even (split planes)
-    const std::ptrdiff_t plane = stride * (levels.front().size.height + 1);
-    const program prog = compile(c, stride, plane);
-    // The CPU is asked once per call: the AVX2 scanner runs stump cascades where the CPU has AVX2,
-    // at step 2 from planes split by column parity.
-    const bool avx2 = params.simd && prog.stumps && cpu_has_avx2();
-    int threads = params.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : params.threads;
+/// What a vigil::detector keeps between calls. Every buffer only grows; none of its contents
+/// carries over into a result (each level's planes and lists are written before they are read).
+struct workspace {
+    program prog;
+    bool compiled = false;
+    std::vector<level> levels;
+    planes buf;                         // one thread
+    std::vector<planes> worker_planes;  // threads > 1: one set per worker
+    std::vector<raw_list> found;        // threads > 1: one list per level
+    std::vector<std::size_t> order;
+    raw_list raw;
+    group_workspace group;
+    std::vector<grouped_rect> grouped;
+};
+
+VIGIL_ENGINE void workspace_deleter::operator()(workspace* w) const noexcept { delete w; }
+
+/// All raw windows (before grouping) into w.raw, in OpenCV's single-threaded order: level by
+/// level, row by row.
+inline void raw_windows(workspace& w, const cascade_view& c, image_view<const gray8> image, const detect_params& params) {
+    pyramid(c.window, image.size(), params, w.levels);
+    w.raw.boxes.clear();
+    w.raw.scores.clear();
+    if (w.levels.empty()) return;
+    // The planes' layout: a row stride (even, for the split planes) and a plane size that fit the
+    // largest level; kept while the frames fit in it, so that the cascade is compiled again only
+    // when a frame is larger than any before (or a new cascade).
+    const std::ptrdiff_t stride = (w.levels.front().size.width + 2) & ~std::ptrdiff_t{1};
+    const std::ptrdiff_t plane = stride * (w.levels.front().size.height + 1);
+    if (!w.compiled || stride > w.prog.stride || plane > w.prog.plane) {
+        const std::ptrdiff_t s = w.compiled ? std::max(stride, w.prog.stride) : stride;
+        const std::ptrdiff_t rows = w.compiled ? std::max(plane / stride, w.prog.plane / w.prog.stride) : plane / stride;
+        w.prog = compile(c, s, s * rows);
+        w.compiled = true;
+    }
+    const program& prog = w.prog;
+    const scan_path path = choose_path(prog, params.simd);
+    const bool lanes = path != scan_path::one_window;
+    const int threads = params.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : params.threads;
     if (threads <= 1) {
-        planes buf;
-        for (const auto& l : levels) {
-            prepare(prog, image, l, buf, avx2 && l.step == 2);
-            scan_rows(prog, buf, l, out, avx2);
+        for (const auto& l : w.levels) {
+            prepare(prog, image, l, w.buf, lanes && l.step == 2);
+            scan_rows(prog, w.buf, l, w.raw, path);
         }
-        return out;
+        return;
     }
     // Parallel: one task per level (resize, integrals, scan), the costliest levels first; each
     // worker keeps one set of planes and each level writes its own list, joined in level order,
     // so the result is the single-threaded one.
-    std::vector<std::size_t> order(levels.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    const auto cost = [&](std::size_t i) {
+    const std::vector<level>& levels = w.levels;
+    w.order.resize(levels.size());
+    for (std::size_t i = 0; i < w.order.size(); ++i) w.order[i] = i;
+    const auto cost = [&levels](std::size_t i) {
         const auto& l = levels[i];
         return static_cast<double>(l.working.width) * l.working.height / (l.step * l.step) + 0.25 * l.size.width * l.size.height;
     };
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
-    std::vector<raw_list> found(levels.size());
+    std::stable_sort(w.order.begin(), w.order.end(), [&cost](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+    grow(w.found, levels.size());
+    for (std::size_t i = 0; i < levels.size(); ++i) w.found[i].boxes.clear(), w.found[i].scores.clear();
+    const int n = std::min<int>(threads, static_cast<int>(levels.size()));
+    grow(w.worker_planes, static_cast<std::size_t>(n));
     std::atomic<std::size_t> next{0};
-    const auto worker = [&] {
-        planes buf;
-        for (std::size_t t = next++; t < order.size(); t = next++) {
-            const level& l = levels[order[t]];
-            prepare(prog, image, l, buf, avx2 && l.step == 2);
-            scan_rows(prog, buf, l, found[order[t]], avx2);
+    const auto worker = [&w, &levels, &prog, &next, image, path, lanes](std::size_t id) {
+        planes& buf = w.worker_planes[id];
+        for (std::size_t t = next++; t < w.order.size(); t = next++) {
+            const level& l = levels[w.order[t]];
+            prepare(prog, image, l, buf, lanes && l.step == 2);
+            scan_rows(prog, buf, l, w.found[w.order[t]], path);
         }
     };
     std::vector<std::thread> pool;
-    const int n = std::min<int>(threads, static_cast<int>(levels.size()));
-    for (int i = 1; i < n; ++i) pool.emplace_back(worker);
-    worker();
+    for (int i = 1; i < n; ++i) pool.emplace_back(worker, static_cast<std::size_t>(i));
+    worker(0);
     for (auto& th : pool) th.join();
-    for (auto& f : found) {
-        out.boxes.insert(out.boxes.end(), f.boxes.begin(), f.boxes.end());
-        out.scores.insert(out.scores.end(), f.scores.begin(), f.scores.end());
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        const raw_list& f = w.found[i];
+        w.raw.boxes.insert(w.raw.boxes.end(), f.boxes.begin(), f.boxes.end());
+        w.raw.scores.insert(w.raw.scores.end(), f.scores.begin(), f.scores.end());
     }
-    return out;
 }
 
 }  // namespace detail::cascade_engine
+
+/// Detects objects like cv::CascadeClassifier::detectMultiScale, keeping its memory for the next
+/// call (see the class). Throws what vigil::detect throws; `out` is then empty.
+VIGIL_ENGINE void detector::detect(image_view<const gray8> image, const detect_params& params, std::vector<detection>& out) {
+    using namespace detail::cascade_engine;
+    out.clear();
+    const image_view<const gray8> view = checked_input(cascade_, image, params);
+    if (!work_) work_.reset(new workspace);
+    workspace& w = *work_;
+    raw_windows(w, cascade_, view, params);
+    group_rectangles(w.raw.boxes, params.min_neighbors, group_eps, w.raw.scores, w.group, w.grouped);
+    const rect<int> bounds = view.bounds();
+    const point<int> origin = params.roi ? point<int>{params.roi->x, params.roi->y} : point<int>{};
+    for (const auto& g : w.grouped) {
+        const rect<int> r = intersection(g.box, bounds);  // cv::CascadeClassifier's clipObjects
+        if (r.area() > 0) out.push_back({{r.x + origin.x, r.y + origin.y, r.width, r.height}, g.neighbors, g.score});
+    }
+}
 
 /// Detects objects like cv::CascadeClassifier::detectMultiScale(image, objects, numDetections,
 /// scale_factor, min_neighbors, 0, min_size, max_size) in OpenCV 4.6 and returns them with their
@@ -620,19 +858,11 @@ inline raw_list raw_windows(const cascade_view& c, image_view<const gray8> image
 /// smaller than the cascade window) gives an empty result. Throws vigil::error for an empty image
 /// or cascade, scale_factor <= 1, negative sizes or threads, or an ROI outside the image.
 /// const and stateless: safe to call from many threads on one cascade. Takes a loaded `cascade`
-/// or a cascade_view (a compiled-in cascade, tools/cascade_to_header) alike.
+/// or a cascade_view (a compiled-in cascade, tools/cascade_to_header) alike. Each call allocates
+/// its buffers anew; a program that detects frame after frame keeps a vigil::detector instead.
 VIGIL_ENGINE std::vector<detection> detect(const cascade_view& c, image_view<const gray8> image, const detect_params& params) {
-    const image_view<const gray8> view = detail::cascade_engine::checked_input(c, image, params);
-    const auto raw = detail::cascade_engine::raw_windows(c, view, params);
-    const std::vector<grouped_rect> grouped = group_rectangles(raw.boxes, params.min_neighbors, group_eps, &raw.scores);
-    std::vector<detection> out;
-    const rect<int> bounds = view.bounds();
-    const point<int> origin = params.roi ? point<int>{params.roi->x, params.roi->y} : point<int>{};
-    for (const auto& g : grouped) {
-        const rect<int> r = intersection(g.box, bounds);  // cv::CascadeClassifier's clipObjects
-        if (r.area() > 0) out.push_back({{r.x + origin.x, r.y + origin.y, r.width, r.height}, g.neighbors, g.score});
-    }
-    return out;
+    detector once(c);
+    return once.detect(image, params);
 }
 
 /// The cascade at one window position of `image` at scale 1 (ROC curves, Sect. 5.5): computes

@@ -46,10 +46,12 @@ struct eight_windows {
     const std::uint32_t* w;
     using floats = f32x8;
     using doubles = f64x8;
+    using ints = i32x8;
     /// The eight entries at offset o from each window's top-left entry.
     [[VIGIL_TARGET_AVX2]] u32x8 entry(std::int32_t o) const noexcept {
         return {_mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + o))};
     }
+    [[VIGIL_TARGET_AVX2]] static f32x8 floats_of(float a) noexcept { return {_mm256_set1_ps(a)}; }
 };
 
 [[VIGIL_TARGET_AVX2]] inline u32x8 operator+(u32x8 a, u32x8 b) noexcept { return {_mm256_add_epi32(a.v, b.v)}; }
@@ -97,6 +99,16 @@ struct eight_windows {
     return {_mm256_cmpeq_epi32(bit, one)};
 }
 
+// ---- trees: per-lane node indices ------------------------------------------------------------------
+
+[[VIGIL_TARGET_AVX2]] inline mask8 operator==(i32x8 a, int b) noexcept { return {_mm256_cmpeq_epi32(a.v, _mm256_set1_epi32(b))}; }
+/// True when no lane of the mask is set.
+[[VIGIL_TARGET_AVX2]] inline bool none(mask8 m) noexcept { return _mm256_testz_si256(m.v, m.v) != 0; }
+[[VIGIL_TARGET_AVX2]] inline i32x8 select(mask8 m, i32x8 a, i32x8 b) noexcept { return {_mm256_blendv_epi8(b.v, a.v, m.v)}; }
+[[VIGIL_TARGET_AVX2]] inline i32x8 select(mask8 m, int a, int b) noexcept {
+    return {_mm256_blendv_epi8(_mm256_set1_epi32(b), _mm256_set1_epi32(a), m.v)};
+}
+
 // ---- double sums: leaf values, stage thresholds, the variance normalisation ----------------------
 
 /// Splits an 8 x 32-bit mask into two 4 x 64-bit masks (windows 0-3, 4-7).
@@ -109,6 +121,11 @@ struct eight_windows {
     const f64x8 wide = widen(m);
     const __m256d a = _mm256_set1_pd(if_set), b = _mm256_set1_pd(otherwise);
     return {_mm256_blendv_pd(b, a, wide.lo), _mm256_blendv_pd(b, a, wide.hi)};
+}
+[[VIGIL_TARGET_AVX2]] inline f64x8 select(mask8 m, const double& if_set, f64x8 otherwise) noexcept {
+    const f64x8 wide = widen(m);
+    const __m256d a = _mm256_set1_pd(if_set);
+    return {_mm256_blendv_pd(otherwise.lo, a, wide.lo), _mm256_blendv_pd(otherwise.hi, a, wide.hi)};
 }
 [[VIGIL_TARGET_AVX2]] inline f64x8 operator+(f64x8 a, f64x8 b) noexcept {
     return {_mm256_add_pd(a.lo, b.lo), _mm256_add_pd(a.hi, b.hi)};
