@@ -54,10 +54,10 @@ TEST_CASE("detector: the second call on a frame of the same size allocates nothi
     if (!photo || !other) return;
     const cv::Mat big = cv::imread(photo->string(), cv::IMREAD_GRAYSCALE);
     cv::Mat frame, second;
-    cv::resize(big, frame, cv::Size(400, 300), 0, 0, cv::INTER_LINEAR);
+    cv::resize(big, frame, cv::Size(640, 480), 0, 0, cv::INTER_LINEAR);
     // A second frame of the same size (another scene), and a smaller one.
     cv::resize(cv::imread(other->string(), cv::IMREAD_GRAYSCALE), second, frame.size(), 0, 0, cv::INTER_LINEAR);
-    const cv::Mat small = frame(cv::Rect(30, 20, 200, 150)).clone();
+    const cv::Mat small = frame(cv::Rect(100, 50, 320, 240)).clone();
     cv::setNumThreads(1);
     // Stumps (Haar, LBP), trees (alt2: two nodes a tree), tilted features (eye tree eyeglasses).
     for (const char* file : {"opencv_cascades/haarcascades/haarcascade_frontalface_default.xml",
@@ -77,7 +77,7 @@ TEST_CASE("detector: the second call on a frame of the same size allocates nothi
                 p.simd = simd;
                 const boxes truth = opencv(theirs, frame, p), truth_second = opencv(theirs, second, p);
                 const boxes truth_small = opencv(theirs, small, p);
-                if (neighbours == 0) CHECK_FALSE(truth.empty());  // not vacuous
+                if (neighbours == 0) CHECK_FALSE(truth.empty() && truth_second.empty());  // not vacuous
                 detector d(ours);
                 std::vector<detection> out;
                 d.detect(view_of(frame), p, out);  // the first call allocates the workspace

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -328,8 +329,11 @@ void integral(image_view<const Src> src, image_view<Sum> sum) {
 
 namespace detail {
 
+/// With `squares` (optional): the portable path's row buffer for 8- and 16-bit sources, kept by a
+/// caller that integrates frame after frame (the cascade detector), so that it is not allocated anew.
 template <class Src, class Sum, class SqSum>
-void integral_sum_sqsum(image_view<const Src> src, image_view<Sum> sum, image_view<SqSum> sqsum, simd_path path) {
+void integral_sum_sqsum(image_view<const Src> src, image_view<Sum> sum, image_view<SqSum> sqsum, simd_path path,
+                        std::vector<std::int64_t>* squares = nullptr) {
     const double top = largest_value<Src>();
     start_integrals(src, integral_output<Sum>{sum, top, "sum"}, integral_output<SqSum>{sqsum, top * top, "squared sum"});
     const int w = src.width();
@@ -364,7 +368,12 @@ void integral_sum_sqsum(image_view<const Src> src, image_view<Sum> sum, image_vi
     // For 8- and 16-bit sources a row's squared prefix fits in 64-bit integers: keep the serial
     // chain in integers and convert once per pixel in the vectorisable pass.
     using row_acc = std::conditional_t<std::is_integral_v<Src> && (sizeof(Src) <= 2), std::int64_t, SqSum>;
-    std::vector<row_acc> row_squares(static_cast<std::size_t>(w) + 1);
+    std::vector<row_acc> own;
+    std::vector<row_acc>* buffer = &own;
+    if constexpr (std::is_same_v<row_acc, std::int64_t>)
+        if (squares) buffer = squares;
+    std::vector<row_acc>& row_squares = *buffer;
+    row_squares.assign(static_cast<std::size_t>(w) + 1, row_acc{});
     for (int y = 0; y < src.height(); ++y) {
         const Src* s = src.row_ptr(y);
         const Sum* above = sum.row_ptr(y);
@@ -433,14 +442,21 @@ template <bool HasAbove, class T>
 }
 #endif
 
+/// With `rows` (optional): the three rows of Q, kept by a caller that integrates frame after frame.
 template <class Src, class Tilted>
-void tilted_integral(image_view<const Src> src, image_view<Tilted> tilted, simd_path path) {
+void tilted_integral(image_view<const Src> src, image_view<Tilted> tilted, simd_path path,
+                     std::array<std::vector<Tilted>, 3>* rows = nullptr) {
     start_integrals(src, integral_output<Tilted>{tilted, largest_value<Src>(), "tilted sum"});
     const int w = src.width();
     [[maybe_unused]] bool avx2 = use_avx2(path);
     // q1 = Q(., y-1) and q2 = Q(., y-2) relative to the source row y being folded in; index
     // x + 1 holds column x, index 0 and w + 1 are zero guards.
-    std::vector<Tilted> q_prev(static_cast<std::size_t>(w) + 2), q_prev2(q_prev.size()), q_now(q_prev.size());
+    std::array<std::vector<Tilted>, 3> own;
+    std::array<std::vector<Tilted>, 3>& q = rows ? *rows : own;
+    for (auto& r : q) r.assign(static_cast<std::size_t>(w) + 2, Tilted{});
+    std::vector<Tilted>& q_prev = q[0];
+    std::vector<Tilted>& q_prev2 = q[1];
+    std::vector<Tilted>& q_now = q[2];
     for (int y = 0; y < src.height(); ++y) {
         const Src* s = src.row_ptr(y);
         const Src* s_above = y > 0 ? src.row_ptr(y - 1) : nullptr;

@@ -190,8 +190,9 @@ struct exact_axis {
     int first = 0, last = 0;
 };
 
-inline exact_axis make_exact_axis(int source, int target) {
-    exact_axis a;
+/// Fills `a` (its vectors reused) with the table for `source` -> `target` samples.
+inline void fill_exact_axis(int source, int target, exact_axis& a) {
+    a.first = 0;
     a.offset.assign(static_cast<std::size_t>(target), 0);
     a.w0.assign(static_cast<std::size_t>(target), 0);
     a.w1.assign(static_cast<std::size_t>(target), 0);
@@ -216,6 +217,11 @@ inline exact_axis make_exact_axis(int source, int target) {
             a.first = std::max(a.first, d + 1);
         }
     }
+}
+
+inline exact_axis make_exact_axis(int source, int target) {
+    exact_axis a;
+    fill_exact_axis(source, target, a);
     return a;
 }
 
@@ -241,10 +247,25 @@ void exact_rows(const exact_axis& ay, int sh, int dh, source_rows<std::uint16_t>
     }
 }
 
+/// The tables and row buffers of resize_linear_exact, kept by a caller that resizes frame after
+/// frame (the cascade detector's pyramid) so that a resize allocates nothing once they have grown
+/// to the largest size; their contents never carry over into a result.
+struct resize_exact_scratch {
+    exact_axis ax, ay;
+    std::vector<std::uint16_t> buffer;
+#if VIGIL_SIMD_X86
+    resize_columns columns;
+    std::vector<std::uint16_t> w0, w1;
+#endif
+};
+
 /// INTER_LINEAR_EXACT, portable loops (the reference for the vector kernels).
-inline void resize_linear_exact_portable(image_view<const gray8> src, image_view<gray8> dst) {
+inline void resize_linear_exact_portable(image_view<const gray8> src, image_view<gray8> dst, resize_exact_scratch& scratch) {
     const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
-    const exact_axis ax = make_exact_axis(sw, dw), ay = make_exact_axis(sh, dh);
+    exact_axis& ax = scratch.ax;
+    exact_axis& ay = scratch.ay;
+    fill_exact_axis(sw, dw, ax);
+    fill_exact_axis(sh, dh, ay);
     const auto horizontal = [&](int sy, std::uint16_t* out) {
         const gray8* s = src.row_ptr(sy);
         int dx = 0;
@@ -257,7 +278,8 @@ inline void resize_linear_exact_portable(image_view<const gray8> src, image_view
         const int tail = s[ax.offset[static_cast<std::size_t>(dw - 1)]];
         for (; dx < dw; ++dx) out[dx] = static_cast<std::uint16_t>(tail << 8);
     };
-    std::vector<std::uint16_t> buffer(static_cast<std::size_t>(dw) * 2);
+    std::vector<std::uint16_t>& buffer = scratch.buffer;
+    buffer.assign(static_cast<std::size_t>(dw) * 2, 0);
     const auto copy_row = [&](const std::uint16_t* h, int dy) {
         gray8* d = dst.row_ptr(dy);
         for (int x = 0; x < dw; ++x) d[x] = static_cast<gray8>((h[x] + 128) >> 8);
@@ -326,14 +348,21 @@ inline void resize_linear_vector(image_view<const gray8> src, image_view<gray8> 
 
 /// INTER_LINEAR_EXACT with vector kernels; needs sw >= 2. Both borders are folded into the pair
 /// form: s[0] << 8 = s[0] * 256 + s[1] * 0 and s[sw - 1] << 8 = s[sw - 2] * 0 + s[sw - 1] * 256.
-inline void resize_linear_exact_vector(image_view<const gray8> src, image_view<gray8> dst, const resize_kernels& k) {
+inline void resize_linear_exact_vector(image_view<const gray8> src, image_view<gray8> dst, const resize_kernels& k,
+                                       resize_exact_scratch& scratch) {
     const int sw = src.width(), sh = src.height(), dw = dst.width(), dh = dst.height();
     const int padded = resize_padded(dw);
-    const exact_axis ax = make_exact_axis(sw, dw), ay = make_exact_axis(sh, dh);
-    resize_columns columns;
+    exact_axis& ax = scratch.ax;
+    exact_axis& ay = scratch.ay;
+    fill_exact_axis(sw, dw, ax);
+    fill_exact_axis(sh, dh, ay);
+    resize_columns& columns = scratch.columns;
     std::vector<int>& offset = columns.offset;
     offset.assign(static_cast<std::size_t>(padded), 0);
-    std::vector<std::uint16_t> w0(static_cast<std::size_t>(padded), 0), w1(static_cast<std::size_t>(padded), 0);
+    std::vector<std::uint16_t>& w0 = scratch.w0;
+    std::vector<std::uint16_t>& w1 = scratch.w1;
+    w0.assign(static_cast<std::size_t>(padded), 0);
+    w1.assign(static_cast<std::size_t>(padded), 0);
     for (int dx = 0; dx < dw; ++dx) {
         const std::size_t i = static_cast<std::size_t>(dx);
         if (dx < ax.first) {
@@ -349,7 +378,8 @@ inline void resize_linear_exact_vector(image_view<const gray8> src, image_view<g
     }
     columns.plan(sw);
     const int stride = padded + resize_block;  // slack for the 32-entry AVX2 vertical steps
-    std::vector<std::uint16_t> buffer(static_cast<std::size_t>(stride) * 2);
+    std::vector<std::uint16_t>& buffer = scratch.buffer;
+    buffer.assign(static_cast<std::size_t>(stride) * 2, 0);
     const auto fill = [&](int sy, std::uint16_t* out) {
         k.exact_h(src.row_ptr(sy), columns, w0.data(), w1.data(), out, padded);
     };
@@ -395,15 +425,22 @@ inline void resize_linear(image_view<const gray8> src, image_view<gray8> dst, re
     resize_linear_portable(src, dst);
 }
 
-/// resize_linear_exact with a chosen kernel set.
-inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel) {
+/// resize_linear_exact with a chosen kernel set and the caller's scratch memory.
+inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel,
+                                resize_exact_scratch& scratch) {
     const auto* k = pick_resize_kernels(kernel);
     if (!prepare_resize(src, dst, "resize_linear_exact")) return;
 #if VIGIL_SIMD_X86
-    if (k && src.width() >= 2) return resize_linear_exact_vector(src, dst, *k);
+    if (k && src.width() >= 2) return resize_linear_exact_vector(src, dst, *k, scratch);
 #endif
     (void)k;
-    resize_linear_exact_portable(src, dst);
+    resize_linear_exact_portable(src, dst, scratch);
+}
+
+/// resize_linear_exact with a chosen kernel set.
+inline void resize_linear_exact(image_view<const gray8> src, image_view<gray8> dst, resize_kernel kernel) {
+    resize_exact_scratch scratch;
+    resize_linear_exact(src, dst, kernel, scratch);
 }
 
 }  // namespace detail

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -170,6 +171,10 @@ struct planes {
     std::vector<std::uint32_t> split;  // data split by parity (SIMD scanner at step 2)
     std::vector<gray8> scaled;
     std::ptrdiff_t stride = 0, plane = 0;
+    // The kernels' own scratch memory, kept with the planes (a detector's calls allocate nothing).
+    detail::resize_exact_scratch resize;
+    std::vector<std::int64_t> squares;
+    std::array<std::vector<std::uint32_t>, 3> tilted_rows;
 };
 
 // A feature compiled for one row stride: the offsets of its rectangles' corners (top-left,
@@ -565,7 +570,7 @@ inline void prepare(const program& p, image_view<const gray8> image, const level
     const int w = l.size.width, h = l.size.height;
     grow(buf.scaled, static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
     const image_view<gray8> scaled(buf.scaled.data(), w, h);
-    resize_linear_exact(image, scaled);
+    detail::resize_linear_exact(image, scaled, detail::resize_kernel::automatic, buf.resize);
     buf.stride = p.stride;
     buf.plane = p.plane;
     // 64 entries of slack: the SIMD scanner loads up to 15 entries past the last window's corner.
@@ -574,9 +579,10 @@ inline void prepare(const program& p, image_view<const gray8> image, const level
         return image_view<std::uint32_t>(buf.data.data() + k * p.plane, w + 1, h + 1, element_stride(p.stride));
     };
     const image_view<const gray8> source = scaled;
-    if (p.source.kind == feature_kind::haar) integral(source, plane(0), plane(1));
+    if (p.source.kind == feature_kind::haar)
+        detail::integral_sum_sqsum(source, plane(0), plane(1), detail::simd_path::automatic, &buf.squares);
     else integral(source, plane(0));
-    if (p.tilted) tilted_integral(source, plane(2));
+    if (p.tilted) detail::tilted_integral(source, plane(2), detail::simd_path::automatic, &buf.tilted_rows);
     if (split) {
         grow(buf.split, static_cast<std::size_t>(p.buffer));
         // Only the rows this level uses, plus the scanner's slack, in every plane.
@@ -802,9 +808,11 @@ inline void raw_windows(workspace& w, const cascade_view& c, image_view<const gr
     const std::vector<level>& levels = w.levels;
     w.order.resize(levels.size());
     for (std::size_t i = 0; i < w.order.size(); ++i) w.order[i] = i;
+    // Four times the windows plus the pixels, in integers (no floating point, nothing to contract).
     const auto cost = [&levels](std::size_t i) {
         const auto& l = levels[i];
-        return static_cast<double>(l.working.width) * l.working.height / (l.step * l.step) + 0.25 * l.size.width * l.size.height;
+        const auto windows = std::int64_t{4} * l.working.width * l.working.height / (l.step * l.step);
+        return windows + std::int64_t{l.size.width} * l.size.height;
     };
     std::stable_sort(w.order.begin(), w.order.end(), [&cost](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
     grow(w.found, levels.size());
