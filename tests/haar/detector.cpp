@@ -77,7 +77,7 @@ TEST_CASE("detector: the second call on a frame of the same size allocates nothi
                 p.simd = simd;
                 const boxes truth = opencv(theirs, frame, p), truth_second = opencv(theirs, second, p);
                 const boxes truth_small = opencv(theirs, small, p);
-                if (neighbours == 0) CHECK_FALSE(truth.empty() && truth_second.empty());  // not vacuous
+                if (neighbours == 0) CHECK_FALSE((truth.empty() && truth_second.empty()));  // not vacuous
                 detector d(ours);
                 std::vector<detection> out;
                 d.detect(view_of(frame), p, out);  // the first call allocates the workspace
