@@ -2,7 +2,10 @@
 // (OpenCV 4.6, same process, same decoded grey image) on real images, with the seven cascades the
 // book uses (frontal faces default / alt / alt2, eyes, LBP frontal face improved, two old-format
 // vehicle cascades), scale factors 1.1 and 1.2, minimum neighbours 0 and 3. Truth: OpenCV's
-// rectangles and neighbour counts; a difference in any rectangle fails the test.
+// rectangles and neighbour counts; a difference in any rectangle fails the test. Every comparison
+// runs vigil twice: the free function on the default path (AVX2 where the CPU has it) and a
+// vigil::detector kept across the image's calls on the portable path (simd = false); both must
+// equal OpenCV.
 //
 // Three sizes:
 // - a representative subset (4 images, scale factor 1.2, with the detectMultiScale3 scores) in
@@ -104,7 +107,11 @@ void compare_image(const fs::path& file, const std::vector<double>& factors, tal
     const cv::Mat grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
     REQUIRE_FALSE(grey.empty());
     const vigil::image_view<const vigil::gray8> view(grey.data, grey.cols, grey.rows, vigil::byte_stride(grey.step));
-    for (auto& c : cascades())
+    for (auto& c : cascades()) {
+        // The portable eight-lane path (simd = false) through one detector for the image's four
+        // calls: its kept workspace must not change a result.
+        vigil::detector portable(c.ours);
+        std::vector<vigil::detection> found_portable;
         for (const double sf : factors)
             for (const int mn : {0, 3}) {
                 std::vector<cv::Rect> rects;
@@ -124,9 +131,14 @@ void compare_image(const fs::path& file, const std::vector<double>& factors, tal
                 for (std::size_t i = 0; i < rects.size(); ++i)
                     a.push_back({rects[i].x, rects[i].y, rects[i].width, rects[i].height, counts[i]});
                 for (const auto& d : found) b.push_back({d.box.x, d.box.y, d.box.width, d.box.height, d.neighbors});
+                p.simd = false;
+                portable.detect(view, p, found_portable);
+                std::vector<box> b_portable;
+                for (const auto& d : found_portable) b_portable.push_back({d.box.x, d.box.y, d.box.width, d.box.height, d.neighbors});
                 std::sort(a.begin(), a.end());
                 std::sort(b.begin(), b.end());
-                bool same = a == b;
+                std::sort(b_portable.begin(), b_portable.end());
+                bool same = a == b && a == b_portable;
                 if (scores && mn > 0) {
                     // detectMultiScale3: the same boxes with the largest last-stage sum per group.
                     std::vector<int> levels;
@@ -136,9 +148,12 @@ void compare_image(const fs::path& file, const std::vector<double>& factors, tal
                     for (std::size_t i = 0; i < rects.size(); ++i)
                         sa.push_back({{rects[i].x, rects[i].y, rects[i].width, rects[i].height}, weights[i]});
                     for (const auto& d : found) sb.push_back({{d.box.x, d.box.y, d.box.width, d.box.height}, d.score});
+                    std::vector<std::pair<std::array<int, 4>, double>> sp;
+                    for (const auto& d : found_portable) sp.push_back({{d.box.x, d.box.y, d.box.width, d.box.height}, d.score});
                     std::sort(sa.begin(), sa.end());
                     std::sort(sb.begin(), sb.end());
-                    same = same && sa == sb;
+                    std::sort(sp.begin(), sp.end());
+                    same = same && sa == sb && sa == sp;
                 }
                 ++t.total;
                 t.identical += same;
@@ -147,8 +162,9 @@ void compare_image(const fs::path& file, const std::vector<double>& factors, tal
                 pc.first += same;
                 if (!same)
                     UNSCOPED_INFO(file.string() << " " << c.name << " sf " << sf << " mn " << mn << ": OpenCV " << a.size()
-                                                << " boxes, vigil " << b.size());
+                                                << " boxes, vigil " << b.size() << ", portable " << b_portable.size());
             }
+    }
 }
 
 void report(const char* label, const tally& t, double seconds) {
