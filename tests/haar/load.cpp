@@ -198,7 +198,7 @@ TEST_CASE("load: try_parse_cascade and try_load_cascade return what parse_cascad
     };
     for (const auto& [text, expected] : bad) {
         INFO(expected);
-        vigil_test::same_failure(try_parse_cascade(text, "t.xml"), [&] { return parse_cascade(text, "t.xml"); }, expected);
+        vigil_test::same_failure(try_parse_cascade(text, "t.xml"), [&text = text] { return parse_cascade(text, "t.xml"); }, expected);
     }
     vigil_test::same_failure(try_load_cascade("/nonexistent/cascade.xml"), [] { return load_cascade("/nonexistent/cascade.xml"); },
                              "load_cascade: cannot open '/nonexistent/cascade.xml': no such file");
