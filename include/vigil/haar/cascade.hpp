@@ -109,11 +109,13 @@ struct cascade_view {
     }
     /// The same values in every table (wherever the tables are).
     friend constexpr bool operator==(const cascade_view& a, const cascade_view& b) {
-        return a.kind == b.kind && a.window == b.window && a.categories == b.categories &&
-               std::ranges::equal(a.stages, b.stages) && std::ranges::equal(a.trees, b.trees) &&
-               std::ranges::equal(a.nodes, b.nodes) && std::ranges::equal(a.leaves, b.leaves) &&
-               std::ranges::equal(a.subsets, b.subsets) && std::ranges::equal(a.haar_features, b.haar_features) &&
-               std::ranges::equal(a.lbp_features, b.lbp_features);
+        // An empty table of a ROM cascade is a span over nullptr: never handed to std::equal,
+        // whose memcmp must not see a null pointer (g++ -Wnonnull).
+        const auto same = [](auto x, auto y) { return x.size() == y.size() && (x.empty() || std::ranges::equal(x, y)); };
+        return a.kind == b.kind && a.window == b.window && a.categories == b.categories && same(a.stages, b.stages) &&
+               same(a.trees, b.trees) && same(a.nodes, b.nodes) && same(a.leaves, b.leaves) &&
+               same(a.subsets, b.subsets) && same(a.haar_features, b.haar_features) &&
+               same(a.lbp_features, b.lbp_features);
     }
 };
 
