@@ -10,9 +10,7 @@
 #include <vigil/haar.hpp>
 
 #include "test_data.hpp"
-#if VIGIL_HAVE_COMPILED_CASCADE
-#include "vigil_test_cascade.hpp"
-#endif
+#include "rom_cascade.hpp"
 #if VIGIL_HAVE_OPENCV
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -20,17 +18,8 @@
 #endif
 
 #if VIGIL_HAVE_COMPILED_CASCADE && VIGIL_HAVE_OPENCV
-namespace {
-
-namespace compiled = vigil_cascades::frontalface_default;
-
-/// The view a program builds at run time from tables in ROM (not a constant the compiler folds).
-[[gnu::noinline]] vigil::cascade_view view_of_tables() {
-    return {compiled::kind,  compiled::window, compiled::categories, compiled::stages,        compiled::trees,
-            compiled::nodes, compiled::leaves, compiled::subsets,    compiled::haar_features, compiled::lbp_features};
-}
-
-}  // namespace
+namespace compiled = vigil_test::compiled;
+using vigil_test::view_of_tables;
 
 TEST_CASE("compiled-in cascade: a constexpr view equal to the loaded XML") {
     using namespace vigil;
