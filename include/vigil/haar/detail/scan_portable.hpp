@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "vigil/core/config.hpp"
 
@@ -186,17 +187,10 @@ struct eight_windows {
 
 // ---- conversions ----------------------------------------------------------------------------------
 
-[[nodiscard, gnu::always_inline]] inline f64x8 to_double(i32x8 a) noexcept {
-    f64x8 r;
-    for (int q = 0; q < 4; ++q) r.v[q] = v2d{static_cast<double>(a.v[q / 2][2 * (q % 2)]), static_cast<double>(a.v[q / 2][2 * (q % 2) + 1])};
-    return r;
-}
-[[nodiscard, gnu::always_inline]] inline f64x8 to_double(u32x8 a) noexcept {
-    f64x8 r;
-    for (int q = 0; q < 4; ++q) r.v[q] = v2d{static_cast<double>(a.v[q / 2][2 * (q % 2)]), static_cast<double>(a.v[q / 2][2 * (q % 2) + 1])};
-    return r;
-}
-[[nodiscard, gnu::always_inline]] inline f64x8 to_double(f32x8 a) noexcept {
+/// Eight int32, uint32 or float lanes widened to double, lane for lane.
+template <class Lanes>
+    requires std::is_same_v<Lanes, i32x8> || std::is_same_v<Lanes, u32x8> || std::is_same_v<Lanes, f32x8>
+[[nodiscard, gnu::always_inline]] inline f64x8 to_double(Lanes a) noexcept {
     f64x8 r;
     for (int q = 0; q < 4; ++q) r.v[q] = v2d{static_cast<double>(a.v[q / 2][2 * (q % 2)]), static_cast<double>(a.v[q / 2][2 * (q % 2) + 1])};
     return r;
