@@ -60,8 +60,13 @@ foreach(header IN LISTS VIGIL_HEADERS)
   endif()
   list(APPEND VIGIL_HEADER_TUS "${tu}")
 endforeach()
-add_library(vigil_header_tests OBJECT ${VIGIL_HEADER_TUS})
-target_link_libraries(vigil_header_tests PRIVATE vigil_program vigil_peers)  # peers: interop/opencv.hpp
+# VIGIL_HEADER_TESTS_WITH_EXCEPTIONS=OFF builds only the no-exceptions set below: scripts/test's
+# clang stage does (the g++ stage builds both), to keep CI within its budget.
+option(VIGIL_HEADER_TESTS_WITH_EXCEPTIONS "Also compile every public header alone with exceptions on" ON)
+if(VIGIL_HEADER_TESTS_WITH_EXCEPTIONS)
+  add_library(vigil_header_tests OBJECT ${VIGIL_HEADER_TUS})
+  target_link_libraries(vigil_header_tests PRIVATE vigil_program vigil_peers)  # peers: interop/opencv.hpp
+endif()
 # The same translation units for an embedded code base: every public header compiles on its own
 # with exceptions and RTTI off (vigil/core/error.hpp's no-exceptions mode).
 add_library(vigil_header_tests_noexcept OBJECT ${VIGIL_HEADER_TUS})
